@@ -16,6 +16,8 @@ option(ROTORCOUPLE_WERROR "Treat compiler warnings as errors (CI turns this on)"
 option(ROTORCOUPLE_SANITIZE "Build with AddressSanitizer + UndefinedBehaviorSanitizer" OFF)
 option(ROTORCOUPLE_NATIVE "Optimise for the build machine (-march=native)" ON)
 option(ROTORCOUPLE_BUILD_TESTS "Build the GoogleTest suite" ON)
+option(ROTORCOUPLE_LONG_TESTS
+       "Also build the slow physics and regression tests (the sanitizer build leaves them out)" ON)
 
 list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
 include(RotorcoupleDependencies)

@@ -9,10 +9,12 @@ foreach(module comprehensive lbm fv trim adapters coupler cli)
     # Longer physics checks (tests/<module>/slow) and stored-history comparisons
     # (tests/<module>/regression) get their own executables and labels: `ctest -L unit` stays
     # fast and is what the sanitizer build runs.
-    rotorcouple_test(${module}_slow_tests FOLDER ${module}/slow LABEL slow
-                     DEPENDS rotorcouple_${module})
-    rotorcouple_test(${module}_regression_tests FOLDER ${module}/regression LABEL regression
-                     DEPENDS rotorcouple_${module})
+    if(ROTORCOUPLE_LONG_TESTS)
+      rotorcouple_test(${module}_slow_tests FOLDER ${module}/slow LABEL slow
+                       DEPENDS rotorcouple_${module})
+      rotorcouple_test(${module}_regression_tests FOLDER ${module}/regression LABEL regression
+                       DEPENDS rotorcouple_${module})
+    endif()
   endif()
 endforeach()
 
