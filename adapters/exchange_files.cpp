@@ -14,6 +14,7 @@
 #include "airloads/airfoil_csv.hpp"
 #include "airloads/airfoil_io.hpp"
 #include "airloads/c81.hpp"
+#include "airloads/input_error.hpp"
 #include "airloads/json_input.hpp"
 #include "airloads/map_io.hpp"
 #include "airloads/text_file.hpp"
@@ -32,7 +33,7 @@ using airloads::IntegerRange;
 using airloads::JsonObjectReader;
 using airloads::JsonReadContext;
 using airloads::Range;
-using airloads::detail::round_trip_text;
+using rotorcouple::round_trip_text;
 using ordered_json = nlohmann::ordered_json;
 using json = nlohmann::json;
 

@@ -10,40 +10,18 @@
 
 #include "airloads/airfoil_io.hpp"
 #include "airloads/input_error.hpp"
+#include "airloads/text_scan.hpp"
 
 namespace rotorcouple::airloads {
 namespace {
 
 constexpr std::array<std::string_view, 3> coefficient_names = {"CL", "CD", "CM"};
-constexpr std::array<std::string_view, 3> pointer_names = {"cl", "cd", "cm"};
 constexpr std::string_view long_header = "coefficient,mach,alpha_deg,value";
 constexpr std::string_view wide_header = "alpha_deg,mach,cl,cd,cm";
 constexpr std::size_t longest_number = 64;  // longer "numbers" are rejected, not parsed
 
 bool is_blank(char c) {
   return c == ' ' || c == '\t';
-}
-
-bool is_control(char c) {
-  const auto byte = static_cast<unsigned char>(c);
-  return byte < 0x20 || byte == 0x7f;
-}
-
-bool is_digit(char c) {
-  return c >= '0' && c <= '9';
-}
-
-std::string lowercase(std::string_view s) {
-  std::string out(s);
-  std::transform(out.begin(), out.end(), out.begin(),
-                 [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
-  return out;
-}
-
-std::string shortest(double v) {
-  char buffer[32];
-  const auto result = std::to_chars(buffer, buffer + sizeof buffer, v);
-  return std::string(buffer, result.ptr);
 }
 
 std::string quote_text(std::string_view text) {
@@ -91,13 +69,13 @@ std::optional<double> parse_decimal(std::string_view s, bool& out_of_range) {
   if (s[i] == '+' || s[i] == '-') ++i;
   const std::size_t after_sign = i;
   std::size_t digits = 0;
-  while (i < s.size() && is_digit(s[i])) {
+  while (i < s.size() && is_ascii_digit(s[i])) {
     ++i;
     ++digits;
   }
   if (i < s.size() && s[i] == '.') {
     ++i;
-    while (i < s.size() && is_digit(s[i])) {
+    while (i < s.size() && is_ascii_digit(s[i])) {
       ++i;
       ++digits;
     }
@@ -107,7 +85,7 @@ std::optional<double> parse_decimal(std::string_view s, bool& out_of_range) {
     ++i;
     if (i < s.size() && (s[i] == '+' || s[i] == '-')) ++i;
     std::size_t exponent_digits = 0;
-    while (i < s.size() && is_digit(s[i])) {
+    while (i < s.size() && is_ascii_digit(s[i])) {
       ++i;
       ++exponent_digits;
     }
@@ -190,7 +168,7 @@ class CsvParser {
                     std::size_t& name_line) {
     const std::size_t hash = line.find('#');
     const std::string_view body = trim(line.substr(hash + 1));
-    if (lowercase(body.substr(0, 5)) != "name:") return;
+    if (ascii_lowercase(body.substr(0, 5)) != "name:") return;
     const std::string_view value = trim(body.substr(5));
     const std::size_t column = static_cast<std::size_t>(body.data() - line.data()) + 1;
     if (name_line != 0) {
@@ -198,7 +176,7 @@ class CsvParser {
            "one \"# name:\" comment (the first is on line " + std::to_string(name_line) + ")");
     }
     for (std::size_t c = 0; c < value.size(); ++c) {
-      if (is_control(value[c])) {
+      if (is_control_byte(value[c])) {
         fail(line_number, static_cast<std::size_t>(value.data() - line.data()) + c + 1,
              quote_text(value.substr(c, 1)), "printable text for the airfoil name");
       }
@@ -224,7 +202,7 @@ class CsvParser {
                   : std::vector<std::string_view>{"alpha_deg", "mach", "cl", "cd", "cm"};
     column_of_.assign(names.size(), names.size());
     for (std::size_t f = 0; f < fields.size(); ++f) {
-      const std::string name = lowercase(fields[f].text);
+      const std::string name = ascii_lowercase(fields[f].text);
       const auto it = std::find(names.begin(), names.end(), name);
       if (it == names.end()) {
         fail(line_number, fields[f].column, quote_text(fields[f].text),
@@ -277,17 +255,17 @@ class CsvParser {
     }
     if (layout_ == Layout::long_form) {
       const Field& coefficient = fields[column_of_[0]];
-      const std::string name = lowercase(coefficient.text);
-      const auto it = std::find(pointer_names.begin(), pointer_names.end(), name);
-      if (it == pointer_names.end()) {
+      const std::string name = ascii_lowercase(coefficient.text);
+      const auto it = std::find(coefficient_keys.begin(), coefficient_keys.end(), name);
+      if (it == coefficient_keys.end()) {
         fail(line_number, coefficient.column, quote_text(coefficient.text),
              "a coefficient name CL, CD or CM");
       }
       entry.value = number(fields[column_of_[3]], line_number, "value");
-      entries_[static_cast<std::size_t>(it - pointer_names.begin())].push_back(entry);
+      entries_[static_cast<std::size_t>(it - coefficient_keys.begin())].push_back(entry);
     } else {
       for (std::size_t c = 0; c < 3; ++c) {
-        entry.value = number(fields[column_of_[2 + c]], line_number, pointer_names[c]);
+        entry.value = number(fields[column_of_[2 + c]], line_number, coefficient_keys[c]);
         entries_[c].push_back(entry);
       }
     }
@@ -310,8 +288,8 @@ class CsvParser {
       const Entry& e = entries[k];
       if (k > 0 && e.alpha_deg == entries[k - 1].alpha_deg && e.mach == entries[k - 1].mach) {
         fail(e.line, 1,
-             "a second " + name + " row for alpha_deg = " + shortest(e.alpha_deg) +
-                 ", mach = " + shortest(e.mach),
+             "a second " + name + " row for alpha_deg = " + round_trip_text(e.alpha_deg) +
+                 ", mach = " + round_trip_text(e.mach),
              "one row per (alpha_deg, mach) pair (the first is on line " +
                  std::to_string(entries[k - 1].line) + ")");
       }
@@ -327,13 +305,14 @@ class CsvParser {
     const std::size_t n_mach = table.mach.size();
     if (n_alpha < 2) {
       fail(first_line, entries.front().alpha_column,
-           "only alpha_deg = " + shortest(table.alpha_deg.front()) + " for " + name,
+           "only alpha_deg = " + round_trip_text(table.alpha_deg.front()) + " for " + name,
            "at least 2 different angles of attack for " + name);
     }
     if (table.alpha_deg.back() - table.alpha_deg.front() > 360.0) {
-      fail(entries.back().line, entries.back().alpha_column, shortest(entries.back().alpha_deg),
+      fail(entries.back().line, entries.back().alpha_column,
+           round_trip_text(entries.back().alpha_deg),
            "an angle of attack at most 360 deg above the smallest " + name + " one (" +
-               shortest(table.alpha_deg.front()) + "): the table is periodic in alpha");
+               round_trip_text(table.alpha_deg.front()) + "): the table is periodic in alpha");
     }
     // Sorted and free of repeats, the entries form the grid exactly when entry i*M+j holds
     // (alpha_i, mach_j); the first place where that fails names a missing pair.
@@ -344,8 +323,8 @@ class CsvParser {
         if (k >= entries.size() || entries[k].alpha_deg != table.alpha_deg[i] ||
             entries[k].mach != table.mach[j]) {
           fail(first_line, 1,
-               "no " + name + " row for alpha_deg = " + shortest(table.alpha_deg[i]) +
-                   ", mach = " + shortest(table.mach[j]),
+               "no " + name + " row for alpha_deg = " + round_trip_text(table.alpha_deg[i]) +
+                   ", mach = " + round_trip_text(table.mach[j]),
                "a complete grid: one " + name + " row for each of the " + std::to_string(n_alpha) +
                    " angles of attack and " + std::to_string(n_mach) +
                    " Mach numbers found (first " + name + " row on line " +
@@ -378,7 +357,7 @@ AirfoilTable read_airfoil_csv(const std::filesystem::path& path) {
 
 std::string format_airfoil_csv(const AirfoilTable& table) {
   validate_airfoil_table(table, "CSV output");
-  if (std::any_of(table.name.begin(), table.name.end(), is_control)) {
+  if (std::any_of(table.name.begin(), table.name.end(), is_control_byte)) {
     throw AirloadsInputError("CSV output", "/name", quote_text(table.name),
                              "an airfoil name without line breaks or control characters");
   }
@@ -394,8 +373,8 @@ std::string format_airfoil_csv(const AirfoilTable& table) {
     for (std::size_t i = 0; i < t.alpha_deg.size(); ++i) {
       for (std::size_t j = 0; j < t.mach.size(); ++j) {
         out += coefficient_names[c];
-        out += ',' + shortest(t.mach[j]) + ',' + shortest(t.alpha_deg[i]) + ',' +
-               shortest(t.at(i, j)) + '\n';
+        out += ',' + round_trip_text(t.mach[j]) + ',' + round_trip_text(t.alpha_deg[i]) + ',' +
+               round_trip_text(t.at(i, j)) + '\n';
       }
     }
   }

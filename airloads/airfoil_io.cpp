@@ -15,27 +15,10 @@
 #include "airloads/airfoil_csv.hpp"
 #include "airloads/c81.hpp"
 #include "airloads/input_error.hpp"
+#include "airloads/text_scan.hpp"
 
 namespace rotorcouple::airloads {
 namespace {
-
-std::string lowercase(std::string s) {
-  std::transform(s.begin(), s.end(), s.begin(),
-                 [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
-  return s;
-}
-
-std::string shortest(double v) {
-  char buffer[32];
-  const auto result = std::to_chars(buffer, buffer + sizeof buffer, v);
-  return std::string(buffer, result.ptr);
-}
-
-std::string significant(double v, int digits) {
-  char buffer[32];
-  std::snprintf(buffer, sizeof buffer, "%.*g", digits, v);
-  return buffer;
-}
 
 CoefficientGridSummary grid_summary(const CoefficientTable& table) {
   return {table.alpha_deg.size(), table.alpha_deg.front(), table.alpha_deg.back(), table.mach};
@@ -46,12 +29,12 @@ std::string grid_line(std::string_view coefficient, const CoefficientGridSummary
   std::string line = "  ";
   line += coefficient;
   line += "  " + std::to_string(grid.alpha_count) + " angles of attack from " +
-          shortest(grid.alpha_min_deg) + " to " + shortest(grid.alpha_max_deg) + " deg; " +
-          std::to_string(grid.mach.size()) +
+          round_trip_text(grid.alpha_min_deg) + " to " + round_trip_text(grid.alpha_max_deg) +
+          " deg; " + std::to_string(grid.mach.size()) +
           (grid.mach.size() == 1 ? " Mach number:" : " Mach numbers:");
   for (const double mach : grid.mach) {
     line += ' ';
-    line += shortest(mach);
+    line += round_trip_text(mach);
   }
   line += '\n';
   return line;
@@ -67,7 +50,7 @@ nlohmann::json grid_json(const CoefficientGridSummary& grid) {
 }  // namespace
 
 AirfoilTable load_airfoil_table(const std::filesystem::path& path) {
-  const std::string extension = lowercase(path.extension().string());
+  const std::string extension = ascii_lowercase(path.extension().string());
   if (extension == ".c81") return read_c81(path);
   if (extension == ".csv") return read_airfoil_csv(path);
   throw AirloadsInputError(path.string(), "",
@@ -132,17 +115,18 @@ std::string airfoil_table_summary(const AirfoilTableSummary& s) {
   text += grid_line("CL", s.cl);
   text += grid_line("CD", s.cd);
   text += grid_line("CM", s.cm);
-  text += "  at Mach " + shortest(s.cl_mach) + ": cl_max " + shortest(s.cl_max) + " at alpha " +
-          shortest(s.alpha_cl_max_deg) + " deg; lift-curve slope ";
+  text += "  at Mach " + round_trip_text(s.cl_mach) + ": cl_max " + round_trip_text(s.cl_max) +
+          " at alpha " + round_trip_text(s.alpha_cl_max_deg) + " deg; lift-curve slope ";
   if (s.lift_slope_per_rad) {
     const double per_rad = *s.lift_slope_per_rad;
-    text += significant(per_rad, 4) + " per rad (" +
-            significant(per_rad * std::numbers::pi / 180.0, 4) + " per deg, alpha " +
-            shortest(s.slope_alpha_low_deg) + " to " + shortest(s.slope_alpha_high_deg) + " deg)\n";
+    text += significant_text(per_rad, 4) + " per rad (" +
+            significant_text(per_rad * std::numbers::pi / 180.0, 4) + " per deg, alpha " +
+            round_trip_text(s.slope_alpha_low_deg) + " to " +
+            round_trip_text(s.slope_alpha_high_deg) + " deg)\n";
   } else {
     text += "unknown (the table does not extend to both sides of alpha = 0)\n";
   }
-  text += "  at Mach " + shortest(s.cd_mach) + ": cd0 " + significant(s.cd0, 6) +
+  text += "  at Mach " + round_trip_text(s.cd_mach) + ": cd0 " + significant_text(s.cd0, 6) +
           " (cd at alpha = 0)\n";
   return text;
 }

@@ -37,12 +37,6 @@ double wrap_turn(double x) {
   return r;
 }
 
-std::string shortest(double v) {
-  char buffer[32];
-  const auto result = std::to_chars(buffer, buffer + sizeof buffer, v);
-  return std::string(buffer, result.ptr);
-}
-
 std::string pointer(std::string_view coefficient, std::string_view member) {
   return "/" + std::string(coefficient) + "/" + std::string(member);
 }
@@ -57,13 +51,14 @@ void validate_grid(const std::vector<double>& grid, std::string_view coefficient
   for (std::size_t i = 0; i < grid.size(); ++i) {
     const double x = grid[i];
     if (!std::isfinite(x) || x < lower_bound) {
-      throw AirloadsInputError(source, pointer(coefficient, member, i), shortest(x),
+      throw AirloadsInputError(source, pointer(coefficient, member, i), round_trip_text(x),
                                std::string(admissible));
     }
     if (i > 0 && !(x > grid[i - 1])) {
-      throw AirloadsInputError(source, pointer(coefficient, member, i), shortest(x),
+      throw AirloadsInputError(source, pointer(coefficient, member, i), round_trip_text(x),
                                std::string(what) + " greater than the previous one (" +
-                                   shortest(grid[i - 1]) + "): the grid must increase strictly");
+                                   round_trip_text(grid[i - 1]) +
+                                   "): the grid must increase strictly");
     }
   }
 }
@@ -148,8 +143,8 @@ void validate_coefficient_table(const CoefficientTable& table, std::string_view 
   const double span = table.alpha_deg.back() - table.alpha_deg.front();
   if (span > full_turn_deg) {
     throw AirloadsInputError(source, pointer(coefficient, "alpha_deg"),
-                             "alpha from " + shortest(table.alpha_deg.front()) + " to " +
-                                 shortest(table.alpha_deg.back()) + " deg",
+                             "alpha from " + round_trip_text(table.alpha_deg.front()) + " to " +
+                                 round_trip_text(table.alpha_deg.back()) + " deg",
                              "a range of at most 360 deg (the table is periodic in alpha)");
   }
   validate_grid(table.mach, coefficient, "mach", source, 0.0, "Mach number",
@@ -163,8 +158,8 @@ void validate_coefficient_table(const CoefficientTable& table, std::string_view 
   }
   for (std::size_t k = 0; k < table.values.size(); ++k) {
     if (!std::isfinite(table.values[k])) {
-      throw AirloadsInputError(source, pointer(coefficient, "values", k), shortest(table.values[k]),
-                               "a finite coefficient value");
+      throw AirloadsInputError(source, pointer(coefficient, "values", k),
+                               round_trip_text(table.values[k]), "a finite coefficient value");
     }
   }
 }

@@ -4,6 +4,7 @@
 // airloads/airfoil_io.hpp (choose by extension). Formats and interpolation rules:
 // docs/airfoil-tables.md.
 
+#include <array>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -42,6 +43,10 @@ struct CoefficientTable {
 
   bool operator==(const CoefficientTable&) const = default;
 };
+
+// The member names of AirfoilTable's three tables in order (cl, cd, cm): the keys that the
+// readers' error messages and the CSV format use.
+inline constexpr std::array<std::string_view, 3> coefficient_keys = {"cl", "cd", "cm"};
 
 class AirfoilTable {
  public:

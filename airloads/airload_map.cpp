@@ -145,7 +145,7 @@ Map unpack(const DiskGrid& grid, const Eigen::VectorXd& v, const FieldScales<Map
   for (std::size_t f = 0; f < field_count<Map>; ++f)
     if (!(scales[f] > 0.0))
       throw AirloadsInputError("", qualified("from_weighted_vector", MapFields<Map>::names[f]),
-                               detail::round_trip_text(scales[f]), "a weight > 0");
+                               round_trip_text(scales[f]), "a weight > 0");
   const Eigen::ArrayXXd weights = point_weights(grid, area_weighted);
   for (std::size_t f = 0; f < field_count<Map>; ++f)
     map.*MapFields<Map>::members[f] =
@@ -159,7 +159,7 @@ FieldScales<AirloadMap> scales_of(const AirloadWeights& w) {
   for (AirloadField f : all_airload_fields)
     if (!(w.of(f) >= 0.0) || !std::isfinite(w.of(f)))
       throw AirloadsInputError("", std::string("AirloadWeights.") + std::string(field_name(f)),
-                               detail::round_trip_text(w.of(f)), "a finite weight >= 0");
+                               round_trip_text(w.of(f)), "a finite weight >= 0");
   return {w.M2cn, w.M2cc, w.M2cm};
 }
 

@@ -10,6 +10,7 @@
 
 #include "airloads/airfoil_io.hpp"
 #include "airloads/input_error.hpp"
+#include "airloads/text_scan.hpp"
 
 namespace rotorcouple::airloads {
 namespace {
@@ -21,23 +22,7 @@ constexpr std::size_t name_width = 30;      // A30
 constexpr std::size_t count_width = 2;      // I2
 constexpr std::size_t max_count = 99;       // what an I2 field can hold
 constexpr std::array<std::string_view, 3> block_names = {"CL", "CD", "CM"};
-constexpr std::array<std::string_view, 3> pointer_names = {"cl", "cd", "cm"};
 constexpr std::array<std::string_view, 6> count_names = {"NML", "NAL", "NMD", "NAD", "NMM", "NAM"};
-
-bool is_digit(char c) {
-  return c >= '0' && c <= '9';
-}
-
-bool is_control(char c) {
-  const auto byte = static_cast<unsigned char>(c);
-  return byte < 0x20 || byte == 0x7f;
-}
-
-std::string shortest(double v) {
-  char buffer[32];
-  const auto result = std::to_chars(buffer, buffer + sizeof buffer, v);
-  return std::string(buffer, result.ptr);
-}
 
 std::string quote_text(std::string_view text) {
   return quoted_for_message(text);
@@ -79,11 +64,11 @@ NumberStatus parse_fortran_real(std::string_view s, double& value) {
   std::uint64_t mantissa = 0;  // at most 7 digits: exact in a double
   int digits = 0;
   int fraction_digits = 0;
-  for (; i < s.size() && is_digit(s[i]); ++i, ++digits) {
+  for (; i < s.size() && is_ascii_digit(s[i]); ++i, ++digits) {
     mantissa = 10 * mantissa + static_cast<std::uint64_t>(s[i] - '0');
   }
   if (i < s.size() && s[i] == '.') {
-    for (++i; i < s.size() && is_digit(s[i]); ++i, ++digits, ++fraction_digits) {
+    for (++i; i < s.size() && is_ascii_digit(s[i]); ++i, ++digits, ++fraction_digits) {
       mantissa = 10 * mantissa + static_cast<std::uint64_t>(s[i] - '0');
     }
   }
@@ -94,7 +79,7 @@ NumberStatus parse_fortran_real(std::string_view s, double& value) {
     const bool negative_exponent = i < s.size() && s[i] == '-';
     if (i < s.size() && (s[i] == '+' || s[i] == '-')) ++i;
     int exponent_digits = 0;
-    for (; i < s.size() && is_digit(s[i]); ++i, ++exponent_digits) {
+    for (; i < s.size() && is_ascii_digit(s[i]); ++i, ++exponent_digits) {
       exponent = 10 * exponent + (s[i] - '0');  // at most 5 digits fit the field: no overflow
     }
     if (exponent_digits == 0) return NumberStatus::malformed;
@@ -225,7 +210,7 @@ class C81Parser {
     const Line header = require_line(layout);
     const std::string_view name_field = header.text.substr(0, name_width);
     for (std::size_t c = 0; c < name_field.size(); ++c) {
-      if (is_control(name_field[c])) {
+      if (is_control_byte(name_field[c])) {
         fail(header.number, c + 1, quote_text(name_field.substr(c, 1)),
              "printable text for the airfoil name (columns 1-30); C81 is fixed-width: use blanks, "
              "not tabs");
@@ -253,7 +238,7 @@ class C81Parser {
       }
       const char tens = header.text[first];
       const char units = header.text[first + 1];
-      if (!(tens == ' ' || is_digit(tens)) || !is_digit(units)) {
+      if (!(tens == ' ' || is_ascii_digit(tens)) || !is_ascii_digit(units)) {
         fail(header.number, first + 1, quote_text(header.text.substr(first, count_width)),
              "a right-justified 2-digit integer " + what());
       }
@@ -304,12 +289,13 @@ class C81Parser {
                  std::to_string(n_mach) + " (header " + mach_count + ")";
         });
         if (mach < 0.0) {
-          fail(line.number, column, shortest(mach), "a Mach number >= 0");
+          fail(line.number, column, round_trip_text(mach), "a Mach number >= 0");
         }
         if (index > 0 && !(mach > table.mach.back())) {
-          fail(line.number, column, shortest(mach),
-               "a Mach number greater than the previous one (" + shortest(table.mach.back()) +
-                   "): the " + block + " Mach numbers must increase strictly");
+          fail(line.number, column, round_trip_text(mach),
+               "a Mach number greater than the previous one (" +
+                   round_trip_text(table.mach.back()) + "): the " + block +
+                   " Mach numbers must increase strictly");
         }
         table.mach.push_back(mach);
       }
@@ -338,15 +324,16 @@ class C81Parser {
                    " is larger than the number of rows";
           });
       if (i > 0 && !(alpha > table.alpha_deg.back())) {
-        fail(line.number, 1, shortest(alpha),
+        fail(line.number, 1, round_trip_text(alpha),
              "an angle of attack greater than the previous row's (" +
-                 shortest(table.alpha_deg.back()) + " deg): the " + block +
+                 round_trip_text(table.alpha_deg.back()) + " deg): the " + block +
                  " rows must be in strictly increasing alpha");
       }
       if (i > 0 && alpha - table.alpha_deg.front() > 360.0) {
-        fail(line.number, 1, shortest(alpha),
+        fail(line.number, 1, round_trip_text(alpha),
              "an angle of attack at most 360 deg above the first " + block + " row (" +
-                 shortest(table.alpha_deg.front()) + " deg): the table is periodic in alpha");
+                 round_trip_text(table.alpha_deg.front()) +
+                 " deg): the table is periodic in alpha");
       }
       table.alpha_deg.push_back(alpha);
       for (std::size_t j = 0; j < n_mach; ++j) {
@@ -354,18 +341,20 @@ class C81Parser {
         if (j > 0 && slot == 0) {
           line = require_line([&] {
             return "continuation line " + std::to_string(j / values_per_line) + " of the " + block +
-                   " row at alpha " + shortest(alpha) + " deg (values " + std::to_string(j + 1) +
-                   "-" + std::to_string(std::min(n_mach, j + values_per_line)) + " of " +
+                   " row at alpha " + round_trip_text(alpha) + " deg (values " +
+                   std::to_string(j + 1) + "-" +
+                   std::to_string(std::min(n_mach, j + values_per_line)) + " of " +
                    std::to_string(n_mach) + ", header " + mach_count + ")";
           });
           require_blank(line, 0, field_width, [&] {
             return "7 blank columns at the start of a continuation line of the " + block +
-                   " row at alpha " + shortest(alpha) + " deg (7X,9F7.0)";
+                   " row at alpha " + round_trip_text(alpha) + " deg (7X,9F7.0)";
           });
         }
         table.values.push_back(read_field(line, slot + 1, [&] {
-          return block + " at alpha " + shortest(alpha) + " deg, Mach " + shortest(table.mach[j]) +
-                 " (value " + std::to_string(j + 1) + " of " + std::to_string(n_mach) + ")";
+          return block + " at alpha " + round_trip_text(alpha) + " deg, Mach " +
+                 round_trip_text(table.mach[j]) + " (value " + std::to_string(j + 1) + " of " +
+                 std::to_string(n_mach) + ")";
         }));
         if (slot + 1 == values_per_line || j + 1 == n_mach) {
           require_blank(line, (slot + 2) * field_width, std::string_view::npos, [&] {
@@ -425,7 +414,7 @@ std::string field_or_throw(double value, const std::string& file, Where&& where)
   if (text.empty()) {
     const auto [location, context] = where();
     throw AirloadsInputError(
-        file, location, shortest(value) + context,
+        file, location, round_trip_text(value) + context,
         "a number whose shortest exact decimal form fits a 7-column C81 field (e.g. .123456, "
         "-1.2345, 1.5E-5); round the table before writing it, C81 output is never rounded "
         "silently");
@@ -457,9 +446,9 @@ void format_block(std::string& out, const CoefficientTable& table, std::string_v
       if (j > 0 && j % values_per_line == 0) line.append(field_width, ' ');
       const std::size_t k = i * n_mach + j;
       append_field(line, field_or_throw(table.values[k], file, [&] {
-                     return Where{pointer("values", k), " (alpha " + shortest(alpha) +
+                     return Where{pointer("values", k), " (alpha " + round_trip_text(alpha) +
                                                             " deg, Mach " +
-                                                            shortest(table.mach[j]) + ")"};
+                                                            round_trip_text(table.mach[j]) + ")"};
                    }));
       if ((j + 1) % values_per_line == 0 || j + 1 == n_mach) end_line(out, line);
     }
@@ -530,7 +519,7 @@ std::string format_c81(const AirfoilTable& table, const std::string& file_label)
     throw AirloadsInputError(file_label, "/name", quote_text(table.name),
                              "an airfoil name of at most 30 characters (C81 header, A30)");
   }
-  if (std::any_of(table.name.begin(), table.name.end(), is_control)) {
+  if (std::any_of(table.name.begin(), table.name.end(), is_control_byte)) {
     throw AirloadsInputError(file_label, "/name", quote_text(table.name),
                              "an airfoil name without control characters (C81 header, A30)");
   }
@@ -542,7 +531,7 @@ std::string format_c81(const AirfoilTable& table, const std::string& file_label)
     for (std::size_t k = 0; k < counts.size(); ++k) {
       if (counts[k] > max_count) {
         throw AirloadsInputError(
-            file_label, "/" + std::string(pointer_names[b]) + (k == 0 ? "/mach" : "/alpha_deg"),
+            file_label, "/" + std::string(coefficient_keys[b]) + (k == 0 ? "/mach" : "/alpha_deg"),
             std::to_string(counts[k]) + " " + (k == 0 ? "Mach numbers" : "angles of attack") +
                 " in the " + std::string(block_names[b]) + " table",
             "at most 99 (the C81 header holds each count in 2 columns)");
@@ -558,7 +547,7 @@ std::string format_c81(const AirfoilTable& table, const std::string& file_label)
   out += header;
   out += '\n';
   for (std::size_t b = 0; b < blocks.size(); ++b) {
-    format_block(out, *blocks[b], pointer_names[b], file_label);
+    format_block(out, *blocks[b], coefficient_keys[b], file_label);
   }
   return out;
 }

@@ -10,7 +10,6 @@
 namespace rotorcouple::airloads {
 
 namespace {
-using detail::round_trip_text;
 
 // Radial part of a stencil: segment [i0, i0 + 1] and the weight of its outer station.
 struct RadialStencil {

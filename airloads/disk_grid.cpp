@@ -9,16 +9,7 @@
 
 namespace rotorcouple::airloads {
 
-namespace detail {
-std::string round_trip_text(double value) {
-  char buffer[32];
-  const auto result = std::to_chars(buffer, buffer + sizeof(buffer), value);
-  return std::string(buffer, result.ptr);
-}
-}  // namespace detail
-
 namespace {
-using detail::round_trip_text;
 
 Eigen::ArrayXd to_array(const std::vector<double>& values) {
   Eigen::ArrayXd out(static_cast<Eigen::Index>(values.size()));

@@ -80,10 +80,4 @@ void require_same_grid(const DiskGrid& a, const DiskGrid& b, std::string_view op
 // Throws AirloadsInputError naming `operation` if the grid is empty.
 void require_nonempty(const DiskGrid& grid, std::string_view operation);
 
-namespace detail {
-// Shortest decimal text that reads back to the same double (std::to_chars): for messages and
-// files, so that a value written and read again compares equal.
-std::string round_trip_text(double value);
-}  // namespace detail
-
 }  // namespace rotorcouple::airloads

@@ -11,7 +11,6 @@
 namespace rotorcouple::airloads {
 
 namespace {
-using detail::round_trip_text;
 
 void require_resolved_order(const DiskGrid& grid, int max_order, const char* operation) {
   if (max_order < 0 || 2 * static_cast<std::size_t>(max_order) >= grid.n_psi())

@@ -1,5 +1,6 @@
 #include "airloads/input_error.hpp"
 
+#include <charconv>
 #include <cstdio>
 #include <sstream>
 
@@ -24,6 +25,18 @@ InputError::InputError(std::string file, std::string location, std::string value
 
 std::string line_column(std::size_t line, std::size_t column) {
   return "line " + std::to_string(line) + ", column " + std::to_string(column);
+}
+
+std::string round_trip_text(double value) {
+  char buffer[32];
+  const auto result = std::to_chars(buffer, buffer + sizeof buffer, value);
+  return std::string(buffer, result.ptr);
+}
+
+std::string significant_text(double value, int digits) {
+  char buffer[48];
+  std::snprintf(buffer, sizeof buffer, "%.*g", digits, value);
+  return buffer;
 }
 
 std::string number_for_message(double value) {

@@ -36,6 +36,13 @@ std::string line_column(std::size_t line, std::size_t column);
 // the caller passed.
 std::string number_for_message(double value);
 
+// The shortest decimal text that reads back as the same double (std::to_chars: "0.3", "1e-06"):
+// for numbers written to files, and for messages that must quote a value exactly.
+std::string round_trip_text(double value);
+
+// A number to `digits` significant digits ("%.*g"), for messages and tables that a person reads.
+std::string significant_text(double value, int digits);
+
 // Text from an input file as an error message shows it: in double quotes, with quotes and
 // backslashes escaped and bytes that would garble a terminal written as \xNN; cut after
 // max_chars characters (marked "...").

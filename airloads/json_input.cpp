@@ -12,13 +12,6 @@ namespace rotorcouple::airloads {
 
 namespace {
 
-// Shortest text that reads back as the same double ("0.3", "1e-06", "130.9").
-std::string format_number(double x) {
-  std::array<char, 32> buffer{};
-  const auto result = std::to_chars(buffer.data(), buffer.data() + buffer.size(), x);
-  return std::string(buffer.data(), result.ptr);
-}
-
 std::string in_quotes(std::string_view s) {
   return "\"" + std::string(s) + "\"";
 }
@@ -60,7 +53,7 @@ std::string number_list(const std::vector<double>& values) {
   std::vector<std::string> items;
   items.reserve(values.size());
   for (double v : values)
-    items.push_back(format_number(v));
+    items.push_back(round_trip_text(v));
   return "[" + join(items, ", ") + "]";
 }
 
@@ -334,10 +327,10 @@ bool Range::contains(double x) const {
 
 std::string Range::text() const {
   if (lower && upper)
-    return std::string(lower_inclusive ? "[" : "(") + format_number(*lower) + ", " +
-           format_number(*upper) + (upper_inclusive ? "]" : ")");
-  if (lower) return std::string(lower_inclusive ? ">= " : "> ") + format_number(*lower);
-  if (upper) return std::string(upper_inclusive ? "<= " : "< ") + format_number(*upper);
+    return std::string(lower_inclusive ? "[" : "(") + round_trip_text(*lower) + ", " +
+           round_trip_text(*upper) + (upper_inclusive ? "]" : ")");
+  if (lower) return std::string(lower_inclusive ? ">= " : "> ") + round_trip_text(*lower);
+  if (upper) return std::string(upper_inclusive ? "<= " : "< ") + round_trip_text(*upper);
   return "any";
 }
 
@@ -603,7 +596,7 @@ double JsonObjectReader::required_number(std::string_view key, const Range& rang
 double JsonObjectReader::optional_number(std::string_view key, double default_value,
                                          const Range& range, std::string_view unit,
                                          std::string_view description) {
-  record(key, "number", unit, format_number(default_value),
+  record(key, "number", unit, round_trip_text(default_value),
          range.lower || range.upper ? range.text() : "", description);
   const json* value = take(key);
   return value == nullptr ? default_value : number_value(key, *value, range, unit);

@@ -21,7 +21,6 @@
 namespace rotorcouple::airloads {
 
 namespace {
-using detail::round_trip_text;
 using nlohmann::json;
 
 constexpr std::string_view format_name = "rotorcouple disk map";

@@ -9,7 +9,6 @@
 namespace rotorcouple::airloads {
 
 namespace {
-using detail::round_trip_text;
 
 void require_positive(double value, const char* name) {
   if (!(std::isfinite(value) && value > 0.0))

@@ -6,6 +6,7 @@
 #include <sstream>
 
 #include "airloads/disk_grid.hpp"
+#include "airloads/input_error.hpp"
 #include "airloads/map_io.hpp"
 #include "airloads/text_file.hpp"
 
@@ -23,7 +24,7 @@ double number_from(const nlohmann::json& j,
   return j.is_null() ? if_null : j.get<double>();
 }
 std::string csv_number(double v) {
-  return std::isfinite(v) ? airloads::detail::round_trip_text(v) : std::string("nan");
+  return std::isfinite(v) ? round_trip_text(v) : std::string("nan");
 }
 // Angles are written in degrees (as everywhere a user reads them) and also in radians: x·(180/π)
 // converted back may differ from x in the last bit, and a resumed run's history must be exact.

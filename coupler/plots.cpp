@@ -17,7 +17,7 @@ namespace {
 constexpr double deg_per_rad = 180.0 / std::numbers::pi;
 
 std::string number(double v) {
-  return std::isfinite(v) ? airloads::detail::round_trip_text(v) : std::string("NaN");
+  return std::isfinite(v) ? round_trip_text(v) : std::string("NaN");
 }
 
 // gnuplot strings in single quotes take everything literally except the quote itself.

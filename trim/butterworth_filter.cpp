@@ -6,26 +6,21 @@
 #include <stdexcept>
 #include <string>
 
+#include "airloads/input_error.hpp"
 #include "trim/trim_error.hpp"
 
 namespace rotorcouple::trim {
-namespace {
-std::string number(double value) {
-  char buffer[32];
-  std::snprintf(buffer, sizeof buffer, "%.10g", value);
-  return buffer;
-}
-}  // namespace
+namespace {}  // namespace
 
 ButterworthLowPass::ButterworthLowPass(double cutoff_hz, double sample_rate_hz)
     : cutoff_hz_(cutoff_hz), sample_rate_hz_(sample_rate_hz) {
   if (!(sample_rate_hz > 0.0) || !std::isfinite(sample_rate_hz))
-    throw TrimInputError("", "/trim/filter/sample_rate_hz", number(sample_rate_hz),
+    throw TrimInputError("", "/trim/filter/sample_rate_hz", significant_text(sample_rate_hz, 10),
                          "a sample rate > 0 (Hz; samples per revolution times the rotor "
                          "frequency, or 1/time step)");
   if (!(cutoff_hz > 0.0 && cutoff_hz < 0.5 * sample_rate_hz))
-    throw TrimInputError("", "/trim/filter/cutoff_hz", number(cutoff_hz),
-                         "a cutoff frequency in (0, " + number(0.5 * sample_rate_hz) +
+    throw TrimInputError("", "/trim/filter/cutoff_hz", significant_text(cutoff_hz, 10),
+                         "a cutoff frequency in (0, " + significant_text(0.5 * sample_rate_hz, 10) +
                              ") Hz (below the Nyquist frequency)");
   const double K = std::tan(std::numbers::pi * cutoff_hz / sample_rate_hz);
   const double K2 = K * K;

@@ -6,6 +6,7 @@
 #include <cstdio>
 #include <exception>
 
+#include "airloads/input_error.hpp"
 #include "trim/evaluation_cache.hpp"
 #include "trim/trim_error.hpp"
 
@@ -16,12 +17,6 @@ using Ipopt::Index;
 using Ipopt::Number;
 
 enum class Formulation { least_squares, feasibility, minimum_power };
-
-std::string format(double value) {
-  char buffer[32];
-  std::snprintf(buffer, sizeof buffer, "%.3g", value);
-  return buffer;
-}
 
 std::string_view status_name(Ipopt::SolverReturn status) {
   switch (status) {
@@ -349,9 +344,9 @@ TrimResult IpoptSolver::solve(TrimProblem& problem, const TrimOptions& options) 
     finish_result(result, problem, x, at_x, options.tolerance, options.bound_tolerance_fraction,
                   optimum);
     result.reason = "Ipopt " + status + " (minimum power): max |scaled residual| " +
-                    format(result.residual_norm) +
+                    significant_text(result.residual_norm, 3) +
                     (result.converged ? " <= tolerance " : " vs tolerance ") +
-                    format(options.tolerance);
+                    significant_text(options.tolerance, 3);
     return result;
   }
 
@@ -364,16 +359,18 @@ TrimResult IpoptSolver::solve(TrimProblem& problem, const TrimOptions& options) 
   result.model_evaluations = problem.evaluations() - start_evaluations;
   finish_result(result, problem, x, at_x, options.tolerance, options.bound_tolerance_fraction);
   if (result.converged)
-    result.reason = "converged: max |scaled residual| " + format(result.residual_norm) +
-                    " <= tolerance " + format(options.tolerance) + " (Ipopt " + status + ")";
+    result.reason = "converged: max |scaled residual| " +
+                    significant_text(result.residual_norm, 3) + " <= tolerance " +
+                    significant_text(options.tolerance, 3) + " (Ipopt " + status + ")";
   else if (tnlp->evaluation_limit_hit())
     result.reason = "model-evaluation limit (" + std::to_string(options.max_evaluations) +
                     ") reached (Ipopt " + status + "); max |scaled residual| " +
-                    format(result.residual_norm);
+                    significant_text(result.residual_norm, 3);
   else
     result.reason =
         "Ipopt " + status + " at a point where max |scaled residual| " +
-        format(result.residual_norm) + " > tolerance " + format(options.tolerance) +
+        significant_text(result.residual_norm, 3) + " > tolerance " +
+        significant_text(options.tolerance, 3) +
         (formulation == Formulation::least_squares ? " (a least-squares minimum that is not a root)"
                                                    : "");
   return result;

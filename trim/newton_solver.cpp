@@ -6,17 +6,12 @@
 #include <optional>
 #include <vector>
 
+#include "airloads/input_error.hpp"
 #include "trim/finite_difference.hpp"
 #include "trim/trim_error.hpp"
 
 namespace rotorcouple::trim {
 namespace {
-
-std::string format(double value) {
-  char buffer[32];
-  std::snprintf(buffer, sizeof buffer, "%.3g", value);
-  return buffer;
-}
 
 // f = 1/2 ||r||^2, +infinity when the model returned a non-finite residual.
 double merit(const TrimEvaluation& e) {
@@ -84,7 +79,7 @@ LineSearchOutcome backtrack(TrimProblem& problem, const Eigen::VectorXd& x, doub
     const double slope = gradient.dot(trial - x);
     if (!(slope < 0.0)) {
       out.failure = "the step is not a descent direction of ||r||^2 (directional derivative " +
-                    format(slope) + ")";
+                    significant_text(slope, 3) + ")";
       return out;
     }
     TrimEvaluation e = problem.evaluate(trial);
@@ -99,7 +94,7 @@ LineSearchOutcome backtrack(TrimProblem& problem, const Eigen::VectorXd& x, doub
   }
   out.failure = "no decrease of ||r||^2 along the Newton direction after " +
                 std::to_string(max_backtracks) + " backtracks (step factor " +
-                format(lambda / newton.backtrack_factor) + ")";
+                significant_text(lambda / newton.backtrack_factor, 3) + ")";
   return out;
 }
 
@@ -137,8 +132,9 @@ TrimResult NewtonSolver::solve(TrimProblem& problem, const TrimOptions& options)
     const double norm = e.residual_norm();
     const long used = problem.evaluations() - start_evaluations;
     if (norm <= options.tolerance) {
-      reason = "converged: max |scaled residual| " + format(norm) + " <= tolerance " +
-               format(options.tolerance) + " after " + std::to_string(iterations) + " iterations";
+      reason = "converged: max |scaled residual| " + significant_text(norm, 3) + " <= tolerance " +
+               significant_text(options.tolerance, 3) + " after " + std::to_string(iterations) +
+               " iterations";
       break;
     }
     if (!std::isfinite(f)) {
@@ -147,12 +143,12 @@ TrimResult NewtonSolver::solve(TrimProblem& problem, const TrimOptions& options)
     }
     if (iterations >= options.max_iterations) {
       reason = "iteration limit (" + std::to_string(options.max_iterations) +
-               ") reached with max |scaled residual| " + format(norm);
+               ") reached with max |scaled residual| " + significant_text(norm, 3);
       break;
     }
     if (used >= options.max_evaluations) {
       reason = "model-evaluation limit (" + std::to_string(options.max_evaluations) +
-               ") reached with max |scaled residual| " + format(norm);
+               ") reached with max |scaled residual| " + significant_text(norm, 3);
       break;
     }
     if (refresh) {
@@ -178,7 +174,7 @@ TrimResult NewtonSolver::solve(TrimProblem& problem, const TrimOptions& options)
         refresh = true;
         continue;
       }
-      reason = step.failure + "; max |scaled residual| " + format(norm);
+      reason = step.failure + "; max |scaled residual| " + significant_text(norm, 3);
       break;
     }
 

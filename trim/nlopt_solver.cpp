@@ -6,17 +6,12 @@
 #include <limits>
 #include <nlopt.hpp>
 
+#include "airloads/input_error.hpp"
 #include "trim/evaluation_cache.hpp"
 #include "trim/trim_error.hpp"
 
 namespace rotorcouple::trim {
 namespace {
-
-std::string format(double value) {
-  char buffer[32];
-  std::snprintf(buffer, sizeof buffer, "%.3g", value);
-  return buffer;
-}
 
 // What the NLopt callbacks need. A model exception is kept, NLopt is stopped, and the exception
 // is rethrown after optimize() returns (NLopt's C core must not be unwound).
@@ -208,9 +203,10 @@ TrimResult NloptSolver::solve(TrimProblem& problem, const TrimOptions& options) 
     finish_result(result, problem, xv, at_x, options.tolerance, options.bound_tolerance_fraction,
                   optimum);
     result.reason = "NLopt " + algorithm_name + " " + status_text +
-                    " (minimum power): max |scaled residual| " + format(result.residual_norm) +
+                    " (minimum power): max |scaled residual| " +
+                    significant_text(result.residual_norm, 3) +
                     (result.converged ? " <= tolerance " : " vs tolerance ") +
-                    format(options.tolerance);
+                    significant_text(options.tolerance, 3);
     return result;
   }
 
@@ -223,17 +219,19 @@ TrimResult NloptSolver::solve(TrimProblem& problem, const TrimOptions& options) 
   finish_result(result, problem, returned, at_x, options.tolerance,
                 options.bound_tolerance_fraction);
   if (result.converged)
-    result.reason = "converged: max |scaled residual| " + format(result.residual_norm) +
-                    " <= tolerance " + format(options.tolerance) + " (NLopt " + algorithm_name +
-                    " " + status_text + ")";
+    result.reason = "converged: max |scaled residual| " +
+                    significant_text(result.residual_norm, 3) + " <= tolerance " +
+                    significant_text(options.tolerance, 3) + " (NLopt " + algorithm_name + " " +
+                    status_text + ")";
   else if (status == nlopt::MAXEVAL_REACHED)
     result.reason = "model-evaluation limit (" + std::to_string(options.max_evaluations) +
                     ") reached (NLopt " + algorithm_name + "); max |scaled residual| " +
-                    format(result.residual_norm);
+                    significant_text(result.residual_norm, 3);
   else
     result.reason = "NLopt " + algorithm_name + " " + status_text +
-                    " at a point where max |scaled residual| " + format(result.residual_norm) +
-                    " > tolerance " + format(options.tolerance) +
+                    " at a point where max |scaled residual| " +
+                    significant_text(result.residual_norm, 3) + " > tolerance " +
+                    significant_text(options.tolerance, 3) +
                     " (a minimum of ||r|| that is not a root, or the x tolerance reached)";
   return result;
 }

@@ -6,6 +6,7 @@
 #include <set>
 #include <utility>
 
+#include "airloads/input_error.hpp"
 #include "trim/trim_error.hpp"
 
 namespace rotorcouple::trim {
@@ -62,12 +63,6 @@ std::optional<Kind> kind_of(const std::array<KindName<Kind>, N>& table, std::str
   return std::nullopt;
 }
 
-std::string number(double value) {
-  char buffer[32];
-  std::snprintf(buffer, sizeof buffer, "%.10g", value);
-  return buffer;
-}
-
 std::string path(std::string_view list, std::size_t index, std::string_view key) {
   return "/" + std::string(list) + "/" + std::to_string(index) + "/" + std::string(key);
 }
@@ -94,11 +89,12 @@ void resolve_unknown(TrimUnknown& u, std::size_t i) {
   const std::string_view kind = to_string(u.kind);
   u.name = resolve_name("unknowns", i, is_rotor_unknown(u.kind), u.rotor, u.name, kind);
   if (std::isnan(u.lower) || std::isnan(u.upper) || !(u.lower < u.upper))
-    fail(path("unknowns", i, "upper"), number(u.upper),
-         "an upper bound > the lower bound " + number(u.lower));
+    fail(path("unknowns", i, "upper"), significant_text(u.upper, 10),
+         "an upper bound > the lower bound " + significant_text(u.lower, 10));
   if (!std::isfinite(u.initial) || u.initial < u.lower || u.initial > u.upper)
-    fail(path("unknowns", i, "initial"), number(u.initial),
-         "a starting value within [" + number(u.lower) + ", " + number(u.upper) + "]");
+    fail(path("unknowns", i, "initial"), significant_text(u.initial, 10),
+         "a starting value within [" + significant_text(u.lower, 10) + ", " +
+             significant_text(u.upper, 10) + "]");
   if (u.step == 0.0) {
     if (u.kind == UnknownKind::other)
       fail(path("unknowns", i, "step"), "0",
@@ -106,14 +102,15 @@ void resolve_unknown(TrimUnknown& u, std::size_t i) {
     u.step = default_angle_step_rad;
   }
   if (!(u.step > 0.0) || !std::isfinite(u.step))
-    fail(path("unknowns", i, "step"), number(u.step), "a finite-difference step > 0");
+    fail(path("unknowns", i, "step"), significant_text(u.step, 10), "a finite-difference step > 0");
   // At most half the bound range, so that a one-sided difference fits inside the bounds from
   // any point within them.
   if (!(2.0 * u.step <= u.upper - u.lower))
-    fail(path("unknowns", i, "step"), number(u.step),
-         "a finite-difference step at most half the bound range " + number(u.upper - u.lower));
+    fail(path("unknowns", i, "step"), significant_text(u.step, 10),
+         "a finite-difference step at most half the bound range " +
+             significant_text(u.upper - u.lower, 10));
   if (!(u.max_change > 0.0))
-    fail(path("unknowns", i, "max_change"), number(u.max_change),
+    fail(path("unknowns", i, "max_change"), significant_text(u.max_change, 10),
          "a largest change per iteration > 0 (infinity: no limit)");
 }
 
@@ -121,7 +118,7 @@ void resolve_target(TrimTarget& t, std::size_t i) {
   const std::string_view kind = to_string(t.kind);
   t.name = resolve_name("targets", i, is_rotor_target(t.kind), t.rotor, t.name, kind);
   if (!std::isfinite(t.value))
-    fail(path("targets", i, "value"), number(t.value), "a finite target value");
+    fail(path("targets", i, "value"), significant_text(t.value, 10), "a finite target value");
   if (t.scale == 0.0) {
     if ((t.kind == TargetKind::thrust_coefficient || t.kind == TargetKind::thrust) &&
         t.value != 0.0)
@@ -134,7 +131,7 @@ void resolve_target(TrimTarget& t, std::size_t i) {
                "; it has no default" + (t.value == 0.0 ? " for a zero target)" : ")"));
   }
   if (!(t.scale > 0.0) || !std::isfinite(t.scale))
-    fail(path("targets", i, "scale"), number(t.scale), "a finite residual scale > 0");
+    fail(path("targets", i, "scale"), significant_text(t.scale, 10), "a finite residual scale > 0");
 }
 
 }  // namespace
@@ -221,7 +218,8 @@ TrimDefinition validated(TrimDefinition d) {
            "a name not used by another target");
   }
   if (d.objective && (!(d.objective->scale > 0.0) || !std::isfinite(d.objective->scale)))
-    fail("/objective/scale", number(d.objective->scale), "a finite objective scale > 0");
+    fail("/objective/scale", significant_text(d.objective->scale, 10),
+         "a finite objective scale > 0");
   return d;
 }
 

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdio>
 
+#include "airloads/input_error.hpp"
 #include "trim/ipopt_solver.hpp"
 #include "trim/newton_solver.hpp"
 #include "trim/nlopt_solver.hpp"
@@ -28,12 +29,6 @@ constexpr std::array<SolverEntry, 4> solvers{{
     {"ipopt", [] { return std::unique_ptr<TrimSolver>(std::make_unique<IpoptSolver>()); }},
     {"nlopt", [] { return std::unique_ptr<TrimSolver>(std::make_unique<NloptSolver>()); }},
 }};
-
-std::string number(double value) {
-  char buffer[32];
-  std::snprintf(buffer, sizeof buffer, "%.10g", value);
-  return buffer;
-}
 
 [[noreturn]] void fail(const std::string& key, const std::string& value,
                        const std::string& expected) {
@@ -60,29 +55,34 @@ std::vector<std::string> trim_solver_names() {
 
 void check_options(const TrimProblem& problem, const TrimOptions& o) {
   if (!(o.tolerance > 0.0) || !std::isfinite(o.tolerance))
-    fail("tolerance", number(o.tolerance), "a scaled-residual tolerance > 0");
+    fail("tolerance", significant_text(o.tolerance, 10), "a scaled-residual tolerance > 0");
   if (o.max_iterations < 1)
     fail("max_iterations", std::to_string(o.max_iterations), "an iteration limit >= 1");
   if (o.max_evaluations < 1)
     fail("max_evaluations", std::to_string(o.max_evaluations), "an evaluation limit >= 1");
   if (!(o.bound_tolerance_fraction >= 0.0))
-    fail("bound_tolerance_fraction", number(o.bound_tolerance_fraction), "a fraction >= 0");
+    fail("bound_tolerance_fraction", significant_text(o.bound_tolerance_fraction, 10),
+         "a fraction >= 0");
   if (!(o.optimality_tolerance > 0.0))
-    fail("optimality_tolerance", number(o.optimality_tolerance), "a tolerance > 0");
+    fail("optimality_tolerance", significant_text(o.optimality_tolerance, 10), "a tolerance > 0");
   if (!(o.newton.armijo > 0.0 && o.newton.armijo < 0.5))
-    fail("newton/armijo", number(o.newton.armijo), "an Armijo constant in (0, 0.5)");
+    fail("newton/armijo", significant_text(o.newton.armijo, 10), "an Armijo constant in (0, 0.5)");
   if (!(o.newton.backtrack_factor > 0.0 && o.newton.backtrack_factor < 1.0))
-    fail("newton/backtrack_factor", number(o.newton.backtrack_factor), "a factor in (0, 1)");
+    fail("newton/backtrack_factor", significant_text(o.newton.backtrack_factor, 10),
+         "a factor in (0, 1)");
   if (o.newton.stale_backtracks < 0)
     fail("newton/stale_backtracks", std::to_string(o.newton.stale_backtracks), "a count >= 0");
   if (o.newton.max_backtracks < 0)
     fail("newton/max_backtracks", std::to_string(o.newton.max_backtracks), "a count >= 0");
   if (!(o.newton.broyden_stall_ratio > 0.0 && o.newton.broyden_stall_ratio <= 1.0))
-    fail("newton/broyden_stall_ratio", number(o.newton.broyden_stall_ratio), "a ratio in (0, 1]");
+    fail("newton/broyden_stall_ratio", significant_text(o.newton.broyden_stall_ratio, 10),
+         "a ratio in (0, 1]");
   if (!(o.nlopt.initial_step_factor > 0.0))
-    fail("nlopt/initial_step_factor", number(o.nlopt.initial_step_factor), "a factor > 0");
+    fail("nlopt/initial_step_factor", significant_text(o.nlopt.initial_step_factor, 10),
+         "a factor > 0");
   if (!(o.nlopt.x_tolerance_factor >= 0.0))
-    fail("nlopt/x_tolerance_factor", number(o.nlopt.x_tolerance_factor), "a factor >= 0");
+    fail("nlopt/x_tolerance_factor", significant_text(o.nlopt.x_tolerance_factor, 10),
+         "a factor >= 0");
   if (o.initial_jacobian) {
     const Eigen::MatrixXd& J = *o.initial_jacobian;
     if (J.rows() != problem.target_count() || J.cols() != problem.unknown_count())
