@@ -101,6 +101,9 @@ void FiniteStateInflow::add_block(const Eigen::VectorXd& apparent_mass,
   forces_.setZero(n);
   target_.setZero(n);
   half_.setZero(n);
+  forces_half_.setZero(n);
+  forces_gamma_.setZero(n);
+  forces_end_.setZero(n);
 }
 
 void FiniteStateInflow::set_means(const Eigen::VectorXd& mass_mean,
@@ -226,20 +229,76 @@ void FiniteStateInflow::advance(double dpsi_rad, const BladeLoads& loads) {
                            "an azimuth step >= 0 (rad)");
   }
   check_loads(loads);
-  compute_forces(loads, forces_);
+  last_step_.valid = false;
+  const bool rotating = loads.rotating && dynamics_ == Dynamics::dynamic;
+  if (!rotating) compute_forces(loads, forces_);
   if (dynamics_ == Dynamics::quasi_steady) {
     steady_into(forces_, target_);
     y_ += relaxation_ * (target_ - y_);
     return;
   }
   if (dpsi_rad == 0.0) return;
-  const int substeps = static_cast<int>(std::ceil(dpsi_rad / max_substep_rad_ - 1e-12));
-  const double h = dpsi_rad / std::max(substeps, 1);
-  for (int s = 0; s < std::max(substeps, 1); ++s)
-    step(h, forces_);
+  const int substeps =
+      std::max(static_cast<int>(std::ceil(dpsi_rad / max_substep_rad_ - 1e-12)), 1);
+  const double h = dpsi_rad / substeps;
+  // A single step leaves its influence matrices and factors in the blocks: advance_corrector()
+  // can repeat it from the same start with other loads.
+  last_step_.start = y_;
+  last_step_.dpsi_rad = dpsi_rad;
+  last_step_.condition = operating_condition();
+  last_step_.valid = substeps == 1;
+  if (!rotating) {
+    for (int s = 0; s < substeps; ++s)
+      step(h, forces_, forces_, forces_);
+    return;
+  }
+  // Rotating loads: project each line once, then form the forces at the stage times with the
+  // lines at their azimuths of that time (and the loads interpolated in time).
+  prepare_rotating(loads);
+  for (int s = 0; s < substeps; ++s) {
+    const double t = h * s;
+    rotating_forces(loads, t + 0.5 * h, dpsi_rad, forces_half_);
+    rotating_forces(loads, t + kGamma * h, dpsi_rad, forces_gamma_);
+    rotating_forces(loads, t + h, dpsi_rad, forces_end_);
+    step(h, forces_half_, forces_gamma_, forces_end_);
+  }
 }
 
-void FiniteStateInflow::step(double h, const Eigen::VectorXd& g) {
+void FiniteStateInflow::prepare_rotating(const BladeLoads& loads) {
+  const Eigen::Index n_p = line_projection_size();
+  const auto lines = static_cast<Eigen::Index>(loads.azimuth_rad.size());
+  if (start_projection_.rows() != n_p || start_projection_.cols() != lines) {
+    start_projection_.resize(n_p, lines);
+    end_projection_.resize(n_p, lines);
+    line_projection_.resize(n_p);
+  }
+  const std::size_t n_r = n_stations();
+  const bool has_end = !loads.thrust_per_span_end.empty();
+  for (Eigen::Index b = 0; b < lines; ++b) {
+    const std::size_t at = static_cast<std::size_t>(b) * n_r;
+    project_line(loads.thrust_per_span.subspan(at, n_r), start_projection_.col(b));
+    if (has_end) project_line(loads.thrust_per_span_end.subspan(at, n_r), end_projection_.col(b));
+  }
+}
+
+void FiniteStateInflow::rotating_forces(const BladeLoads& loads, double t, double dpsi,
+                                        Eigen::VectorXd& g) {
+  g.setZero();
+  const bool has_end = !loads.thrust_per_span_end.empty();
+  const double w = has_end ? t / dpsi : 0.0;
+  for (Eigen::Index b = 0; b < start_projection_.cols(); ++b) {
+    if (has_end) {
+      line_projection_ = (1.0 - w) * start_projection_.col(b) + w * end_projection_.col(b);
+    } else {
+      line_projection_ = start_projection_.col(b);
+    }
+    add_line_forces(line_projection_, loads.azimuth_rad[static_cast<std::size_t>(b)] + t,
+                    loads.blades_per_line, g);
+  }
+}
+
+void FiniteStateInflow::step(double h, const Eigen::VectorXd& g_half,
+                             const Eigen::VectorXd& g_gamma, const Eigen::VectorXd& g_end) {
   const OperatingCondition& c = operating_condition();
   // 1. Predict the midpoint by an implicit-Euler half step with V, X at the step's start: accurate
   //    to O(h²), enough to freeze V and X at the midpoint without losing second order. Blocks
@@ -255,7 +314,7 @@ void FiniteStateInflow::step(double h, const Eigen::VectorXd& g) {
         const double v = b.total_flow(k) > 0.5 ? flow.total : flow.perturbation;
         const double inv_mass = 1.0 / mass_(b.offset + k);
         b.system(k, k) += 0.5 * h * v * inv_mass;
-        b.rhs(k) = y_(b.offset + k) + 0.5 * h * g(b.offset + k) * inv_mass;
+        b.rhs(k) = y_(b.offset + k) + 0.5 * h * g_half(b.offset + k) * inv_mass;
       }
       lu_factor(b.system, b.pivots);
       b.z = b.rhs;
@@ -264,32 +323,65 @@ void FiniteStateInflow::step(double h, const Eigen::VectorXd& g) {
     }
   }
   // 2. SDIRK2 on K ẏ + V L^{-1} y = g with V, X at the predicted midpoint. With y = L z each stage
-  //    is (L + hγ K^{-1}V) z = rhs; stage 1 rhs = y0 + hγ K^{-1}g, stage 2 rhs = y0 +
-  //    ((1-γ)/γ)(Y1 - y0) + hγ K^{-1}g (k1 = (Y1 - y0)/(hγ)); the result is the last stage.
+  //    is (L + hγ K^{-1}V) z = rhs; one factorisation per block serves both stages.
   const MassFlow flow = mass_flow(c, mass_flow_mean(half_));
   const double hg = h * kGamma;
-  const double ratio = (1.0 - kGamma) / kGamma;
   for (Block& b : blocks_) {
     assemble_influence(static_cast<std::size_t>(&b - blocks_.data()), flow.tan_half_skew, b.L);
     b.system = b.L;
-    b.y0 = y_.segment(b.offset, b.size);
     for (Eigen::Index k = 0; k < b.size; ++k) {
       const double v = b.total_flow(k) > 0.5 ? flow.total : flow.perturbation;
-      const double inv_mass = 1.0 / mass_(b.offset + k);
-      b.system(k, k) += hg * v * inv_mass;
-      b.rhs(k) = b.y0(k) + hg * g(b.offset + k) * inv_mass;
+      b.system(k, k) += hg * v / mass_(b.offset + k);
     }
     lu_factor(b.system, b.pivots);
+  }
+  stages(h, g_gamma, g_end);
+}
+
+void FiniteStateInflow::stages(double h, const Eigen::VectorXd& g_gamma,
+                               const Eigen::VectorXd& g_end) {
+  // Stage 1 rhs = y0 + hγ K^{-1}g(t + γh), stage 2 rhs = y0 + ((1-γ)/γ)(Y1 - y0) + hγ
+  // K^{-1}g(t + h) (k1 = (Y1 - y0)/(hγ)); the result is the last stage.
+  const double hg = h * kGamma;
+  const double ratio = (1.0 - kGamma) / kGamma;
+  for (Block& b : blocks_) {
+    b.y0 = y_.segment(b.offset, b.size);
+    for (Eigen::Index k = 0; k < b.size; ++k)
+      b.rhs(k) = b.y0(k) + hg * g_gamma(b.offset + k) / mass_(b.offset + k);
     b.z = b.rhs;
     lu_solve(b.system, b.pivots, b.z);
     b.stage.noalias() = b.L * b.z;  // Y1
     for (Eigen::Index k = 0; k < b.size; ++k) {
       b.rhs(k) =
-          b.y0(k) + ratio * (b.stage(k) - b.y0(k)) + hg * g(b.offset + k) / mass_(b.offset + k);
+          b.y0(k) + ratio * (b.stage(k) - b.y0(k)) + hg * g_end(b.offset + k) / mass_(b.offset + k);
     }
     b.z = b.rhs;
     lu_solve(b.system, b.pivots, b.z);
     y_.segment(b.offset, b.size).noalias() = b.L * b.z;
+  }
+}
+
+void FiniteStateInflow::advance_corrector(double dpsi_rad, const BladeLoads& loads) {
+  // Reusable: a single-step dynamic advance over the same dpsi from the same state and operating
+  // condition (the blocks still hold its influence matrices and factors).
+  const OperatingCondition& c = operating_condition();
+  const bool reusable = dynamics_ == Dynamics::dynamic && last_step_.valid &&
+                        dpsi_rad == last_step_.dpsi_rad && y_ == last_step_.start &&
+                        c.advance_ratio == last_step_.condition.advance_ratio &&
+                        c.freestream_inflow_ratio == last_step_.condition.freestream_inflow_ratio;
+  if (!reusable) {
+    advance(dpsi_rad, loads);
+    return;
+  }
+  check_loads(loads);
+  if (loads.rotating) {
+    prepare_rotating(loads);
+    rotating_forces(loads, kGamma * dpsi_rad, dpsi_rad, forces_gamma_);
+    rotating_forces(loads, dpsi_rad, dpsi_rad, forces_end_);
+    stages(dpsi_rad, forces_gamma_, forces_end_);
+  } else {
+    compute_forces(loads, forces_);
+    stages(dpsi_rad, forces_, forces_);
   }
 }
 

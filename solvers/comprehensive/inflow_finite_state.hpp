@@ -12,7 +12,12 @@
 //   dynamic: SDIRK2 (Alexander's two-stage, L-stable, second order; Hairer & Wanner, Solving
 //            ODEs II, §IV.6, γ = 1 - 1/√2) on the linear ODE with V and X frozen at the step's
 //            predicted midpoint (implicit-Euler half step), which keeps second order. Each stage
-//            solves (L + hγ K^{-1}V) z = rhs and sets y = L z.
+//            solves (L + hγ K^{-1}V) z = rhs and sets y = L z. Rotating loads
+//            (BladeLoads::rotating) enter with the forcing at each stage's own time: the lines
+//            at their azimuths of that time, the loads interpolated linearly between the start
+//            and end of the step. Harmonic m of held loads would lag the blades by m dpsi/2,
+//            which for the blade-passage harmonics of a two-bladed rotor (m = 8 at 72 steps:
+//            40 deg) distorts the inflow at the blades.
 
 #include <Eigen/Core>
 #include <vector>
@@ -29,6 +34,13 @@ class FiniteStateInflow : public InflowModel {
   };
 
   void advance(double dpsi_rad, const BladeLoads& loads) override;
+  // Dynamic models: when the state and operating condition are those the last advance() started
+  // from, and that advance was a single step (dpsi_rad <= max_substep_rad), the step is repeated
+  // with its mass-flow parameters, influence matrices and factorisations (predicted at the
+  // step's midpoint for the loads of that advance; a corrector's loads differ from them by O(h),
+  // so V and X stay second-order accurate). Otherwise the same as advance().
+  void advance_corrector(double dpsi_rad, const BladeLoads& loads) override;
+  bool rotating_loads_supported() const noexcept override { return dynamics_ == Dynamics::dynamic; }
   void solve_steady(const BladeLoads& loads) override;
   double mean_induced_inflow_ratio() const override { return area_mean_.dot(y_); }
   MassFlow current_mass_flow() const override;
@@ -62,6 +74,15 @@ class FiniteStateInflow : public InflowModel {
                                   Eigen::MatrixXd& L) const = 0;
   // Writes the generalised forces of the loads (already checked) into g (size state_size()).
   virtual void compute_forces(const BladeLoads& loads, Eigen::VectorXd& g) const = 0;
+  // The same forces split for rotating loads (BladeLoads::rotating), whose azimuths change
+  // during a step while their radial distribution does not: the azimuth-independent projection
+  // p of one line's loads f (size line_projection_size()), and g += (forces of a line with
+  // projection p at azimuth psi standing for blades_per_line blades). Summed over the lines at
+  // their azimuths this is compute_forces.
+  virtual Eigen::Index line_projection_size() const = 0;
+  virtual void project_line(std::span<const double> f, Eigen::Ref<Eigen::VectorXd> p) const = 0;
+  virtual void add_line_forces(const Eigen::Ref<const Eigen::VectorXd>& p, double psi_rad,
+                               double blades_per_line, Eigen::VectorXd& g) const = 0;
 
   Eigen::VectorXd y_;
 
@@ -81,7 +102,17 @@ class FiniteStateInflow : public InflowModel {
   // y = L V^{-1} g at the mean inflow nu (ν enters V and X).
   void steady_at(double nu, const Eigen::VectorXd& g, Eigen::VectorXd& y) const;
   void steady_into(const Eigen::VectorXd& forces, Eigen::VectorXd& y) const;
-  void step(double h, const Eigen::VectorXd& g);
+  // One SDIRK2 step of size h with the forces at the predicted midpoint (g_half) and at the
+  // stage times t + γh (g_gamma) and t + h (g_end).
+  void step(double h, const Eigen::VectorXd& g_half, const Eigen::VectorXd& g_gamma,
+            const Eigen::VectorXd& g_end);
+  // The two SDIRK2 stages with the factors and influence matrices held in the blocks.
+  void stages(double h, const Eigen::VectorXd& g_gamma, const Eigen::VectorXd& g_end);
+  // Projections of the lines of rotating loads into start_projection_ / end_projection_.
+  void prepare_rotating(const BladeLoads& loads);
+  // Forces of rotating loads (projected into start_projection_, end_projection_) a time t into
+  // an advance of length dpsi.
+  void rotating_forces(const BladeLoads& loads, double t, double dpsi, Eigen::VectorXd& g);
 
   Dynamics dynamics_;
   double relaxation_;
@@ -93,6 +124,17 @@ class FiniteStateInflow : public InflowModel {
   Eigen::VectorXd forces_;             // work: g of the current advance()
   Eigen::VectorXd target_;             // work: quasi-steady target
   Eigen::VectorXd half_;               // work: predicted midpoint
+  // Work of rotating loads: per-line projections at the start and end of the step, the forces
+  // at the three times of a step, one interpolated projection.
+  Eigen::MatrixXd start_projection_, end_projection_;
+  Eigen::VectorXd forces_half_, forces_gamma_, forces_end_, line_projection_;
+  // The last advance(), for advance_corrector().
+  struct LastStep {
+    bool valid = false;
+    double dpsi_rad = 0.0;
+    Eigen::VectorXd start;
+    OperatingCondition condition{};
+  } last_step_;
 };
 
 }  // namespace rotorcouple::comprehensive

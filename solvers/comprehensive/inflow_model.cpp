@@ -85,6 +85,13 @@ void InflowModel::check_loads(const BladeLoads& loads) const {
                            std::to_string(loads.azimuth_rad.size()) + " lines × " +
                                std::to_string(r_R_.size()) + " stations");
   }
+  if (!loads.thrust_per_span_end.empty() &&
+      loads.thrust_per_span_end.size() != loads.thrust_per_span.size()) {
+    throw InflowInputError("", "loads.thrust_per_span_end",
+                           std::to_string(loads.thrust_per_span_end.size()) + " values",
+                           std::to_string(loads.thrust_per_span.size()) +
+                               " values (the same lines as thrust_per_span)");
+  }
   if (!std::isfinite(loads.blades_per_line) || loads.blades_per_line <= 0.0) {
     throw InflowInputError("", "loads.blades_per_line", std::to_string(loads.blades_per_line),
                            "a number > 0");

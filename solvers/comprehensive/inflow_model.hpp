@@ -84,6 +84,14 @@ struct BladeLoads {
   // How many blades each line stands for: 1 for the physical blades at their instantaneous
   // azimuths; N_b/N_ψ for a revolution average sampled on N_ψ uniform azimuths.
   double blades_per_line = 1.0;
+  // Loads of blades that turn with the rotor during advance() (models with
+  // rotating_loads_supported()): at a time t (azimuth) into the step line b is at
+  // azimuth_rad[b] + t and carries thrust_per_span, or, when thrust_per_span_end is given (same
+  // size: the loads at azimuth_rad[b] + dpsi_rad), the linear interpolation in t between the two.
+  // Holding the azimuths instead puts the forcing of harmonic m a phase m dpsi/2 behind the
+  // blades (docs/comprehensive.md §5).
+  bool rotating = false;
+  std::span<const double> thrust_per_span_end{};
 };
 
 // Rotor thrust and aerodynamic hub moments (see top of file for the signs). In Peters' notation
@@ -162,6 +170,16 @@ class InflowModel {
   // held over the step. Dynamic models integrate their ODEs; static models take (a relaxed step
   // towards) the quasi-steady solution for the loads.
   virtual void advance(double dpsi_rad, const BladeLoads& loads) = 0;
+  // The corrector pass of a predictor-corrector step: advance() again over the same dpsi_rad from
+  // the state the last advance() started from (the caller restores it with set_state), with
+  // other loads. Models may reuse that advance's work (the finite-state models their mass flow
+  // and factorisations); by default it is advance().
+  virtual void advance_corrector(double dpsi_rad, const BladeLoads& loads) {
+    advance(dpsi_rad, loads);
+  }
+  // True if advance() integrates the forcing of rotating loads (BladeLoads::rotating); the other
+  // models take the loads at the given azimuths and ignore the flag.
+  virtual bool rotating_loads_supported() const noexcept { return false; }
   // (b) The steady (equilibrium) inflow for the loads held fixed. For a revolution-averaged
   // forcing pass all azimuths of the revolution with blades_per_line = N_b/N_ψ.
   virtual void solve_steady(const BladeLoads& loads) = 0;

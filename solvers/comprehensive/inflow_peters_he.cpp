@@ -257,6 +257,17 @@ void PetersHeInflow::compute_forces(const BladeLoads& loads, Eigen::VectorXd& g)
   g *= 0.5 * loads.blades_per_line;
 }
 
+void PetersHeInflow::project_line(std::span<const double> f, Eigen::Ref<Eigen::VectorXd> p) const {
+  p.noalias() = station_weights_.transpose() *
+                Eigen::Map<const Eigen::VectorXd>(f.data(), static_cast<Eigen::Index>(f.size()));
+}
+
+void PetersHeInflow::add_line_forces(const Eigen::Ref<const Eigen::VectorXd>& p, double psi_rad,
+                                     double blades_per_line, Eigen::VectorXd& g) const {
+  fill_trig(psi_rad);
+  g += (0.5 * blades_per_line) * p.cwiseProduct(trig_);  // g = ½ τ, as in compute_forces
+}
+
 double PetersHeInflow::induced_inflow_ratio(double r_R, double psi_rad) const {
   fill_trig(psi_rad);
   double sum = 0.0;

@@ -86,6 +86,10 @@ class PetersHeInflow : public FiniteStateInflow {
   void assemble_influence(std::size_t block, double tan_half_skew,
                           Eigen::MatrixXd& L) const override;
   void compute_forces(const BladeLoads& loads, Eigen::VectorXd& g) const override;
+  Eigen::Index line_projection_size() const override { return station_weights_.cols(); }
+  void project_line(std::span<const double> f, Eigen::Ref<Eigen::VectorXd> p) const override;
+  void add_line_forces(const Eigen::Ref<const Eigen::VectorXd>& p, double psi_rad,
+                       double blades_per_line, Eigen::VectorXd& g) const override;
 
  private:
   // The non-zero entries of a block's L = c_{rm}(X) Γ (about half of the r + m odd Γ vanish),

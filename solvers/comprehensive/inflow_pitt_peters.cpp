@@ -44,6 +44,28 @@ void PittPetersInflow::compute_forces(const BladeLoads& loads, Eigen::VectorXd& 
   g(2) = -c.pitch_moment;  // -C_M
 }
 
+void PittPetersInflow::project_line(std::span<const double> f,
+                                    Eigen::Ref<Eigen::VectorXd> p) const {
+  // Thrust Σ f Δr and first moment Σ f r Δr of the line (inflow_model.hpp, top of file).
+  const std::vector<double>& r = station_r_R();
+  const std::vector<double>& dr = station_dr_R();
+  double thrust = 0.0, moment = 0.0;
+  for (std::size_t i = 0; i < f.size(); ++i) {
+    thrust += f[i] * dr[i];
+    moment += f[i] * r[i] * dr[i];
+  }
+  p(0) = thrust;
+  p(1) = moment;
+}
+
+void PittPetersInflow::add_line_forces(const Eigen::Ref<const Eigen::VectorXd>& p, double psi_rad,
+                                       double blades_per_line, Eigen::VectorXd& g) const {
+  // {C_T, C_Mx, -C_My} as in compute_forces: C_Mx = Σ f r sin ψ Δr, -C_My = Σ f r cos ψ Δr.
+  g(0) += blades_per_line * p(0);
+  g(1) += blades_per_line * p(1) * std::sin(psi_rad);
+  g(2) += blades_per_line * p(1) * std::cos(psi_rad);
+}
+
 double PittPetersInflow::induced_inflow_ratio(double r_R, double psi_rad) const {
   return y_(0) + r_R * (y_(1) * std::sin(psi_rad) + y_(2) * std::cos(psi_rad));
 }

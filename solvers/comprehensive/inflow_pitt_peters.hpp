@@ -49,6 +49,10 @@ class PittPetersInflow : public FiniteStateInflow {
   void assemble_influence(std::size_t block, double tan_half_skew,
                           Eigen::MatrixXd& L) const override;
   void compute_forces(const BladeLoads& loads, Eigen::VectorXd& g) const override;
+  Eigen::Index line_projection_size() const override { return 2; }
+  void project_line(std::span<const double> f, Eigen::Ref<Eigen::VectorXd> p) const override;
+  void add_line_forces(const Eigen::Ref<const Eigen::VectorXd>& p, double psi_rad,
+                       double blades_per_line, Eigen::VectorXd& g) const override;
 
  private:
   PittPetersLMatrix constants_;

@@ -502,9 +502,11 @@ class PeriodicSolver {
   // interpolated linearly in time between the start and the predicted end, each evaluated at the
   // stage's blade azimuths (freezing the fixed-frame states while the blades move would misplace
   // the N_b/rev part of the wake by up to one step). Corrector: the inflow model advances again
-  // from the start with the trapezoidal mean of the loads at the start (stage 1) and end (stage
-  // 4). For a static (quasi-steady) inflow model this is a damped fixed-point iteration per step:
-  // the error factor is G'(1 + G')/2 for the loads-to-inflow slope G' (-0.95 for a lightly
+  // from the start with the loads at the start (stage 1) and end (stage 4): a dynamic model
+  // integrates them as the blades turn through the step, interpolated linearly in time
+  // (BladeLoads::rotating); a static one takes their trapezoidal mean at the start and end
+  // azimuths. For a static (quasi-steady) inflow model this is a damped fixed-point iteration per
+  // step: the error factor is G'(1 + G')/2 for the loads-to-inflow slope G' (-0.95 for a lightly
   // loaded high-solidity rotor), where extrapolating its states would be unstable.
   void step(double psi, double h) {
     const std::size_t n_lines = static_cast<std::size_t>(blades_);
@@ -520,9 +522,14 @@ class PeriodicSolver {
     }
     if (symmetric_) fill_other_blades(static_cast<int>(std::lround(psi / h)), start, end);
 
+    // Dynamic models integrate the forcing of the blades turning through the step (the
+    // predictor holds the start-of-step loads, the corrector interpolates them in time to the
+    // end-of-step loads); the others take lines at fixed azimuths (the trapezoidal pair below).
+    const bool rotating = inflow_->rotating_loads_supported();
+    const std::span<const double> start_azimuths(forcing_azimuths_.data(), n_lines);
     inflow_->get_state(x_start_);
-    inflow_->advance(h, {std::span<const double>(forcing_azimuths_.data(), n_lines),
-                         std::span<const double>(start.data(), line_block), 1.0});
+    inflow_->advance(
+        h, {start_azimuths, std::span<const double>(start.data(), line_block), 1.0, rotating});
     inflow_->get_state(x_end_);
     for (std::size_t i = 0; i < x_half_.size(); ++i)
       x_half_[i] = 0.5 * (x_start_[i] + x_end_[i]);
@@ -542,7 +549,13 @@ class PeriodicSolver {
       y_[i] += h / 6.0 * (k1_[i] + 2.0 * k2_[i] + 2.0 * k3_[i] + k4_[i]);
 
     inflow_->set_state(x_start_);
-    inflow_->advance(h, {forcing_azimuths_, forcing_, 0.5});
+    if (rotating) {
+      inflow_->advance_corrector(
+          h, {start_azimuths, std::span<const double>(start.data(), line_block), 1.0, true,
+              std::span<const double>(end.data(), line_block)});
+    } else {
+      inflow_->advance_corrector(h, {forcing_azimuths_, forcing_, 0.5});
+    }
   }
 
   // Blade-symmetric march: blade b's loads are blade 1's at psi + 2 pi b/N_b, the latest ones

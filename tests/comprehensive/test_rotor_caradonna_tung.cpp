@@ -1,89 +1,61 @@
 // The Caradonna-Tung hover rotor (NASA TM-81232, 1981): predicted thrust against the measured
-// (pressure-integrated) C_T at 5, 8 and 12 deg collective and the measured tip Mach numbers.
-// Data: tests/data/reference/caradonna_tung_1981_geometry.csv and _ct_measured.csv; NACA 0012
-// table tests/data/reference/naca0012_mbdyn.c81 (provenance in tests/data/reference/README.md).
+// (pressure-integrated) C_T at 5, 8 and 12 deg collective and the measured tip Mach numbers
+// (caradonna_tung_case.hpp; the comparison of every inflow model is in
+// slow/test_caradonna_tung_inflow_models.cpp and docs/comprehensive.md §8).
 
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <string>
 
-#include "airloads/airfoil_io.hpp"
-#include "test_rotor_cases.hpp"
+#include "caradonna_tung_case.hpp"
 
 namespace rotorcouple::comprehensive::testing {
 namespace {
 
-struct MeasuredPoint {
-  double collective_deg, rpm, tip_mach, CT;
-};
-
-// caradonna_tung_1981_ct_measured.csv, the rows with a tip Mach number (Figs. 3-5); the 5 deg,
-// 2268 rpm value printed as 0.0200 is taken as 0.00200 (CT_interpreted).
-constexpr MeasuredPoint measured[] = {{5, 1250, 0.434, 0.00213},  {5, 1750, 0.607, 0.00218},
-                                      {5, 2268, 0.794, 0.00200},  {8, 1250, 0.439, 0.00459},
-                                      {8, 1750, 0.612, 0.00455},  {8, 2250, 0.794, 0.00462},
-                                      {8, 2500, 0.877, 0.00473},  {12, 1250, 0.433, 0.00796},
-                                      {12, 1750, 0.610, 0.00807}, {12, 2279, 0.794, 0.00792}};
-
-// Two untwisted, untapered blades, R = 1.143 m, c = R/6 (geometry csv). The blades are
-// cantilevered with 0.5 deg precone; modelled as articulated at the shaft with a Lock number of 5
-// (the coning changes hover thrust by cos(beta) only). The root cutout is not stated in the
-// report; 0.15 m (0.13 R) as in examples/caradonna-tung.
-RotorModelInput caradonna_tung(double rpm, const std::string& tip_loss) {
-  RotorModelInput in;
-  in.geometry.name = "caradonna-tung";
-  in.geometry.blades = 2;
-  in.geometry.radius_m = 1.143;
-  in.geometry.root_cutout_m = 0.15;
-  in.geometry.sections = {{0.13, 0.1905, 0.0, "naca0012"}, {1.0, 0.1905, 0.0, "naca0012"}};
-  in.hub.precone_rad = deg(0.5);
-  in.mass.lock_number = 5.0;
-  in.omega_rad_s = rpm * 2.0 * pi / 60.0;
-  in.airfoils["naca0012"] =
-      std::make_shared<const airloads::AirfoilTable>(airloads::load_airfoil_table(
-          std::string(ROTORCOUPLE_TEST_DATA_DIR) + "/reference/naca0012_mbdyn.c81"));
-  in.tip_loss = airloads::TipLoss::from_name(tip_loss);
-  return in;
-}
-
-double predicted_CT(const MeasuredPoint& p, const ComprehensiveSettings& settings,
-                    const std::string& tip_loss) {
-  const RotorModel model(caradonna_tung(p.rpm, tip_loss), settings);
-  FlightCondition f;
-  const double tip_speed = model.input().omega_rad_s * model.input().geometry.radius_m;
-  f.atmosphere =
-      airloads::atmosphere_from_density_and_speed_of_sound(1.225, tip_speed / p.tip_mach);
-  Controls c;
-  c.collective_rad = deg(p.collective_deg);
-  return model.solve(c, f).CT;
-}
-
-// Peters-He finite-state inflow with the blade-passage harmonics of a two-bladed rotor in hover
-// (m = 0, 2, 4, 6, 8 carry its loading; 8 harmonics, 6 radial functions each) and Prandtl's tip
-// loss on the lift. Predicted/measured - 1 (docs/comprehensive.md §8):
-//   5 deg: +22 % (M 0.43), +25 % (0.61), +41 % (0.79, the suspected misprint)
-//   8 deg: +6 % (0.44), +11 % (0.61), +16 % (0.79), +14 % (0.88)
-//  12 deg: +1 % (0.43), +3 % (0.61), +8 % (0.79)
-// Within the 10 % at 12 deg and at 8 deg, M 0.44. Not at 5 deg, where the report's own
-// free-wake lifting-surface code overpredicts by 8-17 % too (ct_measured.csv, Fig. 16), nor at
-// 8 deg above M 0.6, where the NACA 0012 table's lift slope rises with Mach number
-// (Prandtl-Glauert, 9/rad at M 0.75) while the measured C_T barely changes. Those points are held
-// to the bound they meet with a margin (20 % and 30 %), so that a regression still shows; the
-// 5 deg, 2268 rpm point (printed 0.0200, read as 0.00200) is not asserted.
+// The criterion: Peters-He with tip loss (Prandtl's F on the lift) within 10 % of the
+// measured C_T. Predicted/measured - 1, and annulus BEMT with Prandtl's F at the same condition
+// (formula sheet §2, same NACA 0012 lift slope):
+//
+//   collective, M_tip      5/0.43  5/0.61  8/0.44  8/0.61  8/0.79  8/0.88  12/0.43 12/0.61 12/0.79
+//   Peters-He 8 x 6         +24 %   +26 %    +7 %   +12 %   +17 %   +15 %    +1 %    +4 %    +9 %
+//   annulus BEMT + F        +43 %   +46 %   +30 %   +37 %   +46 %   +48 %   +30 %   +34 %   +49 %
+//
+// The criterion holds at 8 deg, M 0.44, and at 12 deg. It does not hold at 5 deg nor at 8 deg
+// above M 0.6, and that is the physics of this model class, not a defect found in it (the
+// investigation is in docs/comprehensive.md §8): the measured C_T is below annulus momentum
+// theory by 30 % at every collective, the finite-state wake recovers most of that at 8 and
+// 12 deg but not at 5 deg, where the measured loading is lower than any actuator-disk inflow
+// gives (sectional c_l 0.12 at r/R = 0.5 measured, 0.15 predicted; the report's own lifting-
+// surface code with the measured wake geometry over-predicts 5 deg by 10-19 % too, Fig. 16);
+// above M 0.6 the 2-D table's lift slope grows as Prandtl-Glauert (9/rad at M 0.75) while the
+// measured C_T stays flat. Those points are asserted to lie between the measurement and the
+// momentum-theory reference, and below the bound they now meet with a margin (30 % at 5 deg,
+// 20 % at 8 deg above M 0.6), so that a regression still shows. The 5 deg, 2268 rpm point
+// (printed 0.0200, read as 0.00200) is reported but not asserted.
 TEST(RotorCaradonnaTung, PetersHeWithTipLossPredictsMeasuredThrust) {
-  ComprehensiveSettings settings;
-  settings.inflow_model = "peters-he";
-  settings.inflow_options.max_harmonic = 8;
-  settings.inflow_options.radial_functions = 6;
-  for (const MeasuredPoint& p : measured) {
-    if (p.collective_deg == 5.0 && p.rpm == 2268) continue;  // suspected misprint
-    const double ct = predicted_CT(p, settings, "prandtl");
-    const double tolerance = p.collective_deg == 5.0                       ? 0.30
-                             : p.collective_deg == 8.0 && p.tip_mach > 0.5 ? 0.20
-                                                                           : 0.10;
-    EXPECT_NEAR(ct / p.CT, 1.0, tolerance) << p.collective_deg << " deg, M_tip " << p.tip_mach
-                                           << ": predicted " << ct << ", measured " << p.CT;
+  const ComprehensiveSettings settings = caradonna_tung_peters_he();
+  std::printf("collective  M_tip  measured   BEMT+F  Peters-He+F  error  criterion\n");
+  for (const CaradonnaTungPoint& p : caradonna_tung_measured) {
+    const double ct = caradonna_tung_CT(p, settings, "prandtl");
+    const double bemt = caradonna_tung_bemt_CT(p);
+    const double error = ct / p.CT - 1.0;
+    const bool criterion_met_by_physics =
+        p.collective_deg == 12.0 || (p.collective_deg == 8.0 && p.tip_mach < 0.5);
+    const double bound = criterion_met_by_physics ? 0.10 : p.collective_deg == 5.0 ? 0.30 : 0.20;
+    std::printf("%6.0f deg  %.3f  %.5f  %.5f  %.5f  %+6.1f %%  %s\n", p.collective_deg, p.tip_mach,
+                p.CT, bemt, ct, 100.0 * error,
+                p.misprint_suspected       ? "not asserted (misprint suspected)"
+                : criterion_met_by_physics ? "10 %"
+                                           : "known deviation (see above)");
+    if (p.misprint_suspected) continue;
+    EXPECT_NEAR(ct / p.CT, 1.0, bound) << p.collective_deg << " deg, M_tip " << p.tip_mach
+                                       << ": predicted " << ct << ", measured " << p.CT;
+    if (!criterion_met_by_physics) {
+      EXPECT_GT(ct, p.CT) << p.collective_deg << " deg, M_tip " << p.tip_mach;
+      EXPECT_LT(ct, bemt) << p.collective_deg << " deg, M_tip " << p.tip_mach;
+    }
   }
 }
 
@@ -91,19 +63,30 @@ TEST(RotorCaradonnaTung, PetersHeWithTipLossPredictsMeasuredThrust) {
 // classical ideal-rotor overprediction (formula sheet §2: +35 % for the untruncated closed form
 // at 8 deg); tip loss and the nonuniform finite-state inflow each bring the prediction down.
 TEST(RotorCaradonnaTung, TipLossAndNonuniformInflowReduceTheOverprediction) {
-  const MeasuredPoint p = measured[3];  // 8 deg, 1250 rpm
+  const CaradonnaTungPoint& p = caradonna_tung_measured[3];  // 8 deg, 1250 rpm
   ComprehensiveSettings uniform;
   uniform.inflow_model = "uniform";
-  ComprehensiveSettings peters_he;
-  peters_he.inflow_model = "peters-he";
-  peters_he.inflow_options.max_harmonic = 8;
-  peters_he.inflow_options.radial_functions = 6;
-  const double ideal = predicted_CT(p, uniform, "none");
-  const double with_loss = predicted_CT(p, uniform, "prandtl");
-  const double finite_state = predicted_CT(p, peters_he, "prandtl");
+  const double ideal = caradonna_tung_CT(p, uniform, "none");
+  const double with_loss = caradonna_tung_CT(p, uniform, "prandtl");
+  const double finite_state = caradonna_tung_CT(p, caradonna_tung_peters_he(), "prandtl");
   EXPECT_GT(ideal, 1.3 * p.CT);
   EXPECT_LT(with_loss, ideal);
   EXPECT_LT(finite_state, with_loss);
+}
+
+// The blade-passage harmonics of the two-bladed rotor (m = 8: 40 deg of phase per 5 deg step)
+// are resolved at the default 72 steps: the rotating-load forcing of the inflow (BladeLoads::
+// rotating) keeps their phase at the blades. C_T at 72 steps equals the 288-step value to 0.3 %
+// (the step changes it by 0.1 %; holding the loads at the step's start azimuths instead gave
+// -1.1 % and radial wiggles of the inflow near the tip).
+TEST(RotorCaradonnaTung, BladePassageHarmonicsAreResolvedAtTheDefaultStep) {
+  const CaradonnaTungPoint& p = caradonna_tung_measured[0];  // 5 deg: the lightest loading
+  ComprehensiveSettings coarse = caradonna_tung_peters_he();
+  ComprehensiveSettings fine = coarse;
+  fine.azimuth_steps = 288;
+  const double ct_coarse = caradonna_tung_CT(p, coarse, "prandtl");
+  const double ct_fine = caradonna_tung_CT(p, fine, "prandtl");
+  EXPECT_NEAR(ct_coarse / ct_fine, 1.0, 3e-3) << ct_coarse << " vs " << ct_fine;
 }
 
 }  // namespace
