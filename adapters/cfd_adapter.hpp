@@ -11,6 +11,7 @@
 #include <cstdint>
 #include <filesystem>
 #include <functional>
+#include <limits>
 #include <optional>
 #include <stdexcept>
 #include <string>
@@ -53,6 +54,9 @@ struct CfdProgress {
   double steady_measure = 0.0;    // current value of the solver's steady-state measure
   double steady_tolerance = 0.0;  // the value it must fall below
   double elapsed_s = 0.0;
+  // The solver's own estimate of the wall time until it is steady (NaN while it has none): the
+  // LBM fits how fast its steady-state measure falls.
+  double estimated_time_left_s = std::numeric_limits<double>::quiet_NaN();
 };
 using CfdProgressCallback = std::function<void(const CfdProgress&)>;
 

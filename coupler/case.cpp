@@ -803,7 +803,9 @@ LbmSettings read_lbm(JsonObjectReader in) {
                                     "time steps allowed per CFD run");
   s.precision = in.optional_enum("precision", Precision::double_precision, names(precisions),
                                  "storage precision of the distributions");
-  s.kernel_width_cells = in.optional_number("kernel_width_cells", 1.5, Range::closed(0.5, 4.0),
+  // 0.75: a thicker force layer acts like stacked thin disks and induces too little downwash in
+  // edgewise flow (mu 0.3: -10 % of Glauert at 1.5 cells, -5 % at 0.75; docs/lbm.md).
+  s.kernel_width_cells = in.optional_number("kernel_width_cells", 0.75, Range::closed(0.5, 4.0),
                                             "cells", "Gaussian width of the disk force layer");
   // tau close to 1/2 is the low viscosity a rotor wake needs; the regularized collision with the
   // subgrid model stays stable there (docs/lbm.md). Above 2 the flow is a creeping flow.
@@ -816,8 +818,9 @@ LbmSettings read_lbm(JsonObjectReader in) {
                                   "box faces: free air, or wind-tunnel walls parallel to the wind");
   s.sponge_cells = static_cast<int>(
       in.optional_integer("sponge_cells", 0, IntegerRange::closed(0, 256),
-                          "sponge-layer thickness at open faces; 0: max(8, cells_per_radius/2)"));
-  s.sponge_strength = in.optional_number("sponge_strength", 0.5, Range::open_closed(0.0, 1.0), "-",
+                          "sponge-layer thickness at open faces; 0: max(16, cells_per_radius/2)"));
+  // 16 cells at 0.2 reflect at most 4.3 % of a pressure pulse (8 cells at 0.5: 13.7 %).
+  s.sponge_strength = in.optional_number("sponge_strength", 0.2, Range::open_closed(0.0, 1.0), "-",
                                          "sponge relaxation per step at the face");
   s.steady_window_steps = in.optional_integer(
       "steady_window_steps", 0, IntegerRange::closed(0, 1000000000),

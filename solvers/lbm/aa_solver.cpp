@@ -72,9 +72,13 @@ class PopulationStore {
 };
 
 // Consecutive storage indices [begin, end) that the bulk kernel updates in one vector loop.
+// Cells of a sponge layer form runs of their own (layer >= 0) whose collision includes the
+// sponge relaxation, with the per-cell strength sigma at run_sigma_[sigma_offset + i - begin].
 struct Run {
   std::int64_t begin;
   std::int64_t end;
+  int layer = -1;
+  std::int64_t sigma_offset = 0;
 };
 
 // Rows y0..y1-1 of plane z, swept as runs [first_run, last_run).
@@ -84,6 +88,14 @@ struct Chunk {
   int y1;
   int first_run;
   int last_run;
+};
+
+// Reference state of a sponge layer (SpongeLayer) in the storage type.
+template <typename Real>
+struct SpongeReference {
+  Real density = Real(1);
+  Real vx = Real(0), vy = Real(0), vz = Real(0);
+  bool own_velocity = false;  // density-only layer: the cell's own velocity is the reference
 };
 
 // Rows per chunk: long enough for long vector loops, short enough that the periodic-x halo
@@ -110,6 +122,21 @@ template <bool kOdd, typename Real, std::size_t... K>
 ROTORCOUPLE_LBM_INLINE void store_cell(const Real (&out)[d3q19::kQ], Real* const (&slot)[d3q19::kQ],
                                        std::int64_t x, std::index_sequence<K...>) {
   ((slot[kOdd ? K : d3q19::opposite(K)][x] = out[K]), ...);
+}
+
+// Gather / scatter of one cell at 19 offsets, written out like load_cell (no inner loop, so
+// that a loop over cells vectorises with gathers and scatters).
+template <typename Real, std::size_t... K>
+ROTORCOUPLE_LBM_INLINE void gather_cell(Real (&in)[d3q19::kQ], const Real* f,
+                                        const std::int64_t (&off)[d3q19::kQ], std::int64_t i,
+                                        std::index_sequence<K...>) {
+  ((in[K] = f[off[K] + i]), ...);
+}
+template <typename Real, std::size_t... K>
+ROTORCOUPLE_LBM_INLINE void scatter_cell(const Real (&out)[d3q19::kQ], Real* f,
+                                         const std::int64_t (&off)[d3q19::kQ], std::int64_t i,
+                                         std::index_sequence<K...>) {
+  ((f[off[K] + i] = out[K]), ...);
 }
 
 template <typename Real>
@@ -149,25 +176,49 @@ class SolverImpl final : public Solver {
   }
 
   void check_divergence() const override {
-    const Real* f = store_.data();
+    // Row by row over the interior (halo cells in the runs hold garbage); branch-free, so the
+    // check costs about half a time step and runs every divergence_check_interval steps.
+    const Real* const f = store_.data();
     const int parity = static_cast<int>(step_ & 1);
-    const auto lo = config_.min_density, hi = config_.max_density;
+    const Real* in[d3q19::kQ];
+    for (int k = 0; k < d3q19::kQ; ++k)
+      in[k] = f + incoming_offset_[parity][k];
+    const auto lo = static_cast<Real>(config_.min_density - 1.0);
+    const auto hi = static_cast<Real>(config_.max_density - 1.0);
+    const GridSize& n = config_.size;
+    const std::uint8_t* const type = cell_type_.data();
     std::int64_t first_bad = std::numeric_limits<std::int64_t>::max();
     const bool team = parallel(fluid_cells_.size());
-#pragma omp parallel for num_threads(threads_) schedule(static) if (team) reduction(min : first_bad)
-    for (std::int64_t c = 0; c < static_cast<std::int64_t>(fluid_cells_.size()); ++c) {
-      const std::int64_t i = fluid_cells_[static_cast<std::size_t>(c)];
-      double rho = 1.0;
-      for (int k = 0; k < d3q19::kQ; ++k)
-        rho += static_cast<double>(f[incoming(parity, i, k)]);
-      if (!(rho >= lo && rho <= hi)) first_bad = std::min(first_bad, c);
+#pragma omp parallel num_threads(threads_) if (team) reduction(min : first_bad)
+    {
+      std::vector<Real> drho(static_cast<std::size_t>(n.nx));
+      Real* const d = drho.data();
+#pragma omp for schedule(static)
+      for (int z = 0; z < n.nz; ++z) {
+        for (int y = 0; y < n.ny; ++y) {
+          const std::int64_t row = grid_.index(0, y, z);
+          // Direction by direction: 19 unit-stride sweeps over the row.
+          for (int x = 0; x < n.nx; ++x)
+            d[x] = in[0][row + x];
+          for (int k = 1; k < d3q19::kQ; ++k) {
+            const Real* const a = in[k] + row;
+#pragma omp simd
+            for (int x = 0; x < n.nx; ++x)
+              d[x] += a[x];
+          }
+          for (int x = 0; x < n.nx; ++x) {
+            const bool ok = type[row + x] != 0 || (d[x] >= lo && d[x] <= hi);
+            if (!ok) first_bad = std::min(first_bad, row + x);
+          }
+        }
+      }
     }
     if (first_bad == std::numeric_limits<std::int64_t>::max()) return;
-    const std::int64_t i = fluid_cells_[static_cast<std::size_t>(first_bad)];
     double rho = 1.0;
     for (int k = 0; k < d3q19::kQ; ++k)
-      rho += static_cast<double>(f[incoming(parity, i, k)]);
-    throw DivergenceError(step_, grid_.coordinates(i), rho, lo, hi);
+      rho += static_cast<double>(f[incoming(parity, first_bad, k)]);
+    throw DivergenceError(step_, grid_.coordinates(first_bad), rho, config_.min_density,
+                          config_.max_density);
   }
 
   double total_mass() const override {
@@ -236,6 +287,21 @@ class SolverImpl final : public Solver {
     return FlowSample{rho, {j[0] / rho, j[1] / rho, j[2] / rho}};
   }
 
+  std::size_t memory_bytes() const override {
+    auto bytes = [](const auto& v) { return v.capacity() * sizeof(v[0]); };
+    std::size_t b = static_cast<std::size_t>(store_.stride()) * d3q19::kQ * sizeof(Real);
+    b += bytes(cell_type_) + bytes(forces_) + bytes(force_index_) + bytes(object_force_);
+    b += bytes(chunk_start_) + bytes(chunks_) + bytes(runs_) + bytes(fluid_cells_);
+    for (const LinkTable& t : links_) {
+      b += bytes(t.dst) + bytes(t.src) + bytes(t.add) + bytes(t.object_link) + bytes(t.object) +
+           bytes(t.direction);
+    }
+    b += bytes(sponge_cell_) + bytes(sponge_sigma_) + bytes(sponge_layer_) + bytes(run_sigma_);
+    b += bytes(sponge_reference_) + bytes(forced_sponge_layer_) + bytes(forced_sponge_sigma_);
+    b += bytes(forced_force_) + bytes(forced_in_sponge_);
+    return b + bytes(forced_buffer_);
+  }
+
   std::vector<double> export_populations() const override {
     const GridSize& n = config_.size;
     const auto cells = static_cast<std::size_t>(n.cells());
@@ -283,44 +349,83 @@ class SolverImpl final : public Solver {
       parity == 0 ? bulk<false, false>() : bulk<true, false>();
     }
     store_forced(parity);
-    apply_sponges(parity);
     fill_boundaries(parity);
   }
 
   void geometry_changed() override {
     const GridSize& n = config_.size;
+    classify_sponge_cells();
     // Bulk runs: each chunk of rows is swept as one stretch of storage indices from its first
     // to its last interior cell, including the two x-halo cells between consecutive rows, and
-    // split only at solid cells. Updating a halo cell is harmless: the AA pattern lets a cell
-    // touch only its own 19 slots, and the slots a halo cell owns in a step are either refilled
-    // by the boundary passes before anyone reads them or never read. That keeps the vector
-    // loops long (no per-row start-up), at the price of 2 extra cells per row.
+    // split only at solid cells and where the sponge layer of the cells changes. Updating a
+    // halo cell is harmless: the AA pattern lets a cell touch only its own 19 slots, and the
+    // slots a halo cell owns in a step are either refilled by the boundary passes before anyone
+    // reads them or never read; a halo cell joins the run it falls in (sigma 0 in a sponge run).
+    // That keeps the vector loops long (no per-row start-up), at the price of 2 extra cells per
+    // row.
     chunks_.clear();
     runs_.clear();
+    run_sigma_.clear();
     chunk_start_.assign(static_cast<std::size_t>(n.nz) + 1, 0);
     fluid_cells_.clear();
+    std::size_t next_sponge = 0;  // sponge_cell_ is sorted by storage index
     for (int z = 0; z < n.nz; ++z) {
       chunk_start_[static_cast<std::size_t>(z)] = static_cast<int>(chunks_.size());
       for (int y0 = 0; y0 < n.ny; y0 += kChunkRows) {
         const int y1 = std::min(n.ny, y0 + kChunkRows);
         Chunk chunk{z, y0, y1, static_cast<int>(runs_.size()), 0};
         const std::int64_t first = grid_.index(0, y0, z), last = grid_.index(n.nx - 1, y1 - 1, z);
-        std::int64_t begin = -1;
-        for (std::int64_t i = first; i <= last + 1; ++i) {
-          const bool fluid = i <= last && cell_type_[static_cast<std::size_t>(i)] == 0;
-          const bool halo = i <= last && cell_type_[static_cast<std::size_t>(i)] == kHaloCell;
-          if (fluid) fluid_cells_.push_back(i);
-          if ((fluid || halo) && begin < 0) begin = i;
-          if (!(fluid || halo) && begin >= 0) {
-            runs_.push_back({begin, i});
-            begin = -1;
+        Run run{-1, -1, -1, 0};
+        auto close = [&](std::int64_t end) {
+          if (run.begin < 0) return;
+          run.end = end;
+          runs_.push_back(run);
+          run.begin = -1;
+        };
+        for (std::int64_t i = first; i <= last; ++i) {
+          const std::uint8_t type = cell_type_[static_cast<std::size_t>(i)];
+          if (type != 0 && type != kHaloCell) {
+            close(i);
+            continue;
           }
+          int layer = -1;
+          Real sigma = Real(0);
+          if (type == 0) {
+            fluid_cells_.push_back(i);
+            if (next_sponge < sponge_cell_.size() && sponge_cell_[next_sponge] == i) {
+              layer = sponge_layer_[next_sponge];
+              sigma = sponge_sigma_[next_sponge];
+              ++next_sponge;
+            }
+          } else if (run.begin >= 0) {
+            layer = run.layer;  // halo: stays in the current run
+          }
+          if (run.begin >= 0 && layer != run.layer) close(i);
+          if (run.begin < 0) {
+            run = Run{i, -1, layer, static_cast<std::int64_t>(run_sigma_.size())};
+          }
+          if (layer >= 0) run_sigma_.push_back(sigma);
         }
+        close(last + 1);
         chunk.last_run = static_cast<int>(runs_.size());
         chunks_.push_back(chunk);
       }
     }
     chunk_start_.back() = static_cast<int>(chunks_.size());
+    sponge_reference_.clear();
+    for (const SpongeLayer& l : config_.sponges) {
+      sponge_reference_.push_back(SpongeReference<Real>{
+          static_cast<Real>(l.density), static_cast<Real>(l.velocity[0]),
+          static_cast<Real>(l.velocity[1]), static_cast<Real>(l.velocity[2]), !l.relax_velocity});
+    }
+
+    for (auto* v : {&sponge_cell_, &fluid_cells_})
+      v->shrink_to_fit();
+    sponge_sigma_.shrink_to_fit();
+    sponge_layer_.shrink_to_fit();
+    run_sigma_.shrink_to_fit();
+    runs_.shrink_to_fit();
+    chunks_.shrink_to_fit();
 
     // Boundary links in both storage parities.
     const std::vector<BoundaryLink> links =
@@ -340,39 +445,72 @@ class SolverImpl final : public Solver {
           t.direction.push_back(l.direction);
         }
       }
+      t.dst.shrink_to_fit();
+      t.src.shrink_to_fit();
+      t.add.shrink_to_fit();
     }
+  }
 
-    // Sponge cells: the strongest layer wins where layers overlap (corners).
+  // Sponge cells (fluid cells within a layer, sorted by storage index) with the strength and
+  // layer that act on them: the strongest layer wins where layers overlap (edges, corners).
+  void classify_sponge_cells() {
+    const GridSize& n = config_.size;
     sponge_cell_.clear();
     sponge_sigma_.clear();
     sponge_layer_.clear();
-    for (std::int64_t i : fluid_cells_) {
-      const CellIndex c = grid_.coordinates(i);
-      double best = 0.0;
-      int layer = -1;
-      for (std::size_t s = 0; s < config_.sponges.size(); ++s) {
-        const SpongeLayer& l = config_.sponges[s];
-        const int face = static_cast<int>(l.face);
-        const int axis = face / 2;
-        const int d = (face % 2 == 0) ? c[static_cast<std::size_t>(axis)]
-                                      : n[axis] - 1 - c[static_cast<std::size_t>(axis)];
-        if (d >= l.thickness_cells) continue;
-        const double ramp = 1.0 - (d + 0.5) / l.thickness_cells;
-        const double sigma = l.strength * ramp * ramp;
-        if (sigma > best) {
-          best = sigma;
-          layer = static_cast<int>(s);
+    if (config_.sponges.empty()) return;
+    for (int z = 0; z < n.nz; ++z) {
+      for (int y = 0; y < n.ny; ++y) {
+        for (int x = 0; x < n.nx; ++x) {
+          const std::int64_t i = grid_.index(x, y, z);
+          if (cell_type_[static_cast<std::size_t>(i)] != 0) continue;
+          const CellIndex c{x, y, z};
+          double best = 0.0;
+          int layer = -1;
+          for (std::size_t s = 0; s < config_.sponges.size(); ++s) {
+            const SpongeLayer& l = config_.sponges[s];
+            const int face = static_cast<int>(l.face);
+            const int axis = face / 2;
+            const int d = (face % 2 == 0) ? c[static_cast<std::size_t>(axis)]
+                                          : n[axis] - 1 - c[static_cast<std::size_t>(axis)];
+            if (d >= l.thickness_cells) continue;
+            const double ramp = 1.0 - (d + 0.5) / l.thickness_cells;
+            const double sigma = l.strength * ramp * ramp;
+            if (sigma > best) {
+              best = sigma;
+              layer = static_cast<int>(s);
+            }
+          }
+          if (layer < 0) continue;
+          sponge_cell_.push_back(i);
+          sponge_sigma_.push_back(static_cast<Real>(best));
+          sponge_layer_.push_back(layer);
         }
       }
-      if (layer < 0) continue;
-      sponge_cell_.push_back(i);
-      sponge_sigma_.push_back(static_cast<Real>(best));
-      sponge_layer_.push_back(layer);
     }
   }
 
   void forces_changed() override {
-    forced_buffer_.assign(forces_.size() * d3q19::kQ, Real(0));
+    const std::size_t count = forces_.size();
+    forced_buffer_.assign(count * d3q19::kQ, Real(0));
+    forced_force_.resize(3 * count);  // fx of all cells, then fy, then fz
+    for (std::size_t m = 0; m < count; ++m) {
+      for (std::size_t a = 0; a < 3; ++a)
+        forced_force_[a * count + m] = static_cast<Real>(forces_[m].force[a]);
+    }
+    // A forced cell inside a sponge layer gets the sponge in its forced collision (the bulk
+    // result that carried it is replaced).
+    forced_in_sponge_.clear();
+    forced_sponge_layer_.clear();
+    forced_sponge_sigma_.clear();
+    for (std::size_t m = 0; m < count; ++m) {
+      const auto it = std::lower_bound(sponge_cell_.begin(), sponge_cell_.end(), force_index_[m]);
+      if (it == sponge_cell_.end() || *it != force_index_[m]) continue;
+      const auto s = static_cast<std::size_t>(it - sponge_cell_.begin());
+      forced_in_sponge_.push_back(static_cast<std::int64_t>(m));
+      forced_sponge_layer_.push_back(sponge_layer_[s]);
+      forced_sponge_sigma_.push_back(sponge_sigma_[s]);
+    }
   }
 
  private:
@@ -426,6 +564,19 @@ class SolverImpl final : public Solver {
     collide<Real, false, kSmagorinsky>(in, out, p, Real(0), Real(0), Real(0));
     store_cell<kOdd>(out, slot, c, std::make_index_sequence<d3q19::kQ>{});
   }
+  // The same for a cell of a sponge layer: collision, then the layer's relaxation.
+  template <bool kOdd, bool kSmagorinsky, bool kOwnVelocity>
+  ROTORCOUPLE_LBM_INLINE static void update_sponge(Real* const (&slot)[d3q19::kQ], std::int64_t c,
+                                                   const CollisionParameters<Real>& p, Real sigma,
+                                                   Real rr, Real vx, Real vy, Real vz) {
+    Real in[d3q19::kQ], out[d3q19::kQ];
+    load_cell<kOdd>(in, slot, c, std::make_index_sequence<d3q19::kQ>{});
+    HermiteState<Real> h =
+        collide_moments<Real, false, kSmagorinsky>(in, p, Real(0), Real(0), Real(0));
+    relax_toward<kOwnVelocity>(h, sigma, rr, vx, vy, vz);
+    reconstruct(h, out);
+    store_cell<kOdd>(out, slot, c, std::make_index_sequence<d3q19::kQ>{});
+  }
 
   // Bulk collide-and-stream over every run; branch-free and vectorised.
   // The slots cell i owns in this step are (k, i) for the even kernel and (k, i + c_k) for the
@@ -450,6 +601,14 @@ class SolverImpl final : public Solver {
         for (int r = chunks[ch].first_run; r < chunks[ch].last_run; ++r) {
           const std::int64_t end = runs[r].end;
           std::int64_t c = runs[r].begin;
+          if (runs[r].layer >= 0) {
+            if (sponge_reference_[static_cast<std::size_t>(runs[r].layer)].own_velocity) {
+              sponge_run<kOdd, kSmagorinsky, true>(slot, runs[r], p);
+            } else {
+              sponge_run<kOdd, kSmagorinsky, false>(slot, runs[r], p);
+            }
+            continue;
+          }
           // One cache line of each of the 19 streams per block, fetched kPrefetchLines ahead:
           // the hardware prefetchers do not keep up with 19 concurrent streams (measured:
           // +50 % MLUPS from DRAM on this machine).
@@ -479,38 +638,96 @@ class SolverImpl final : public Solver {
     }
   }
 
-  // Pass 1: forced collisions of the forced cells from their incoming populations.
+  // A run of sponge cells of one layer: the bulk sweep with the sponge in the collision.
+  template <bool kOdd, bool kSmagorinsky, bool kOwnVelocity>
+  void sponge_run(Real* const (&slot)[d3q19::kQ], const Run& run,
+                  const CollisionParameters<Real>& p) const {
+    const SpongeReference<Real>& ref = sponge_reference_[static_cast<std::size_t>(run.layer)];
+    const Real rr = ref.density, vx = ref.vx, vy = ref.vy, vz = ref.vz;
+    const Real* const sigma = run_sigma_.data() + run.sigma_offset - run.begin;
+    std::int64_t c = run.begin;
+    for (; c + kLine <= run.end; c += kLine) {
+      prefetch_cell(slot, c + kPrefetchLines * kLine, std::make_index_sequence<d3q19::kQ>{});
+#pragma omp simd
+      for (std::int64_t l = c; l < c + kLine; ++l)
+        update_sponge<kOdd, kSmagorinsky, kOwnVelocity>(slot, l, p, sigma[l], rr, vx, vy, vz);
+    }
+#pragma omp simd
+    for (std::int64_t l = c; l < run.end; ++l)
+      update_sponge<kOdd, kSmagorinsky, kOwnVelocity>(slot, l, p, sigma[l], rr, vx, vy, vz);
+  }
+
+  // Pass 1: forced collisions of the forced cells from their incoming populations, vectorised
+  // across cells (gathers); the buffer is direction-major, value k of forced cell m at
+  // k * count + m. Forced cells inside a sponge layer (rare: a disk reaching into a layer) are
+  // redone with the sponge afterwards.
   template <bool kSmagorinsky>
   void forced_collisions(int parity) {
     if (forces_.empty()) return;
     const Real* const f = store_.data();
     const auto count = static_cast<std::int64_t>(forces_.size());
+    const std::int64_t* const index = force_index_.data();
+    const Real* const fx = forced_force_.data();
+    const Real* const fy = fx + count;
+    const Real* const fz = fy + count;
+    Real* const buffer = forced_buffer_.data();
+    std::int64_t off[d3q19::kQ], stride[d3q19::kQ];
+    for (int k = 0; k < d3q19::kQ; ++k) {
+      off[k] = incoming_offset_[parity][k];
+      stride[k] = k * count;
+    }
+    const CollisionParameters<Real> p = params_;
     const bool team = parallel(forces_.size(), 512);
-#pragma omp parallel for num_threads(threads_) schedule(static) if (team)
+#pragma omp parallel for simd num_threads(threads_) schedule(simd : static) if (team)
     for (std::int64_t m = 0; m < count; ++m) {
-      const std::int64_t i = force_index_[static_cast<std::size_t>(m)];
-      const Vec3& F = forces_[static_cast<std::size_t>(m)].force;
+      Real in[d3q19::kQ], out[d3q19::kQ];
+      gather_cell(in, f, off, index[m], std::make_index_sequence<d3q19::kQ>{});
+      collide<Real, true, kSmagorinsky>(in, out, p, fx[m], fy[m], fz[m]);
+      scatter_cell(out, buffer, stride, m, std::make_index_sequence<d3q19::kQ>{});
+    }
+    for (std::size_t s = 0; s < forced_in_sponge_.size(); ++s) {
+      const std::int64_t m = forced_in_sponge_[s];
+      const std::int64_t i = index[m];
       Real in[d3q19::kQ], out[d3q19::kQ];
       for (int k = 0; k < d3q19::kQ; ++k)
-        in[k] = f[incoming(parity, i, k)];
-      collide<Real, true, kSmagorinsky>(in, out, params_, static_cast<Real>(F[0]),
-                                        static_cast<Real>(F[1]), static_cast<Real>(F[2]));
-      std::copy(out, out + d3q19::kQ, forced_buffer_.begin() + m * d3q19::kQ);
+        in[k] = f[off[k] + i];
+      HermiteState<Real> h = collide_moments<Real, true, kSmagorinsky>(in, p, fx[m], fy[m], fz[m]);
+      const SpongeReference<Real>& ref =
+          sponge_reference_[static_cast<std::size_t>(forced_sponge_layer_[s])];
+      const Real sigma = forced_sponge_sigma_[s];
+      if (ref.own_velocity) {
+        relax_toward<true>(h, sigma, ref.density, ref.vx, ref.vy, ref.vz);
+      } else {
+        relax_toward<false>(h, sigma, ref.density, ref.vx, ref.vy, ref.vz);
+      }
+      reconstruct(h, out);
+      for (int k = 0; k < d3q19::kQ; ++k)
+        buffer[k * count + m] = out[k];
     }
   }
 
   // Pass 3: the forced result replaces the unforced bulk result in the forced cells.
   void store_forced(int parity) {
+    if (forces_.empty()) return;
     Real* const f = store_.data();
     const auto count = static_cast<std::int64_t>(forces_.size());
+    const std::int64_t* const index = force_index_.data();
+    const Real* const buffer = forced_buffer_.data();
+    std::int64_t off[d3q19::kQ], stride[d3q19::kQ];
+    for (int k = 0; k < d3q19::kQ; ++k) {
+      off[k] = post_offset_[parity][k];
+      stride[k] = k * count;
+    }
     const bool team = parallel(forces_.size(), 512);
-#pragma omp parallel for num_threads(threads_) schedule(static) if (team)
+#pragma omp parallel for simd num_threads(threads_) schedule(simd : static) if (team)
     for (std::int64_t m = 0; m < count; ++m) {
-      const std::int64_t i = force_index_[static_cast<std::size_t>(m)];
-      for (int k = 0; k < d3q19::kQ; ++k) {
-        f[post(parity, i, k)] = forced_buffer_[static_cast<std::size_t>(m * d3q19::kQ + k)];
-      }
-      if (parity == 0) refresh_x_halo(i);
+      Real v[d3q19::kQ];
+      gather_cell(v, buffer, stride, m, std::make_index_sequence<d3q19::kQ>{});
+      scatter_cell(v, f, off, index[m], std::make_index_sequence<d3q19::kQ>{});
+    }
+    if (parity == 0 && config_.faces[0].type == BoundaryType::Periodic) {
+      for (std::int64_t m = 0; m < count; ++m)
+        refresh_x_halo(index[m]);
     }
   }
 
@@ -529,50 +746,7 @@ class SolverImpl final : public Solver {
     }
   }
 
-  // Pass 4: f -= sigma (f^eq(rho, u) - f^eq(rho_ref, u_ref)) on post-collision populations.
-  void apply_sponges(int parity) {
-    if (sponge_cell_.empty()) return;
-    Real* const f = store_.data();
-    const auto count = static_cast<std::int64_t>(sponge_cell_.size());
-    const bool team = parallel(sponge_cell_.size(), 2048);
-#pragma omp parallel for num_threads(threads_) schedule(static) if (team)
-    for (std::int64_t m = 0; m < count; ++m) {
-      const auto um = static_cast<std::size_t>(m);
-      const std::int64_t i = sponge_cell_[um];
-      const SpongeLayer& layer = config_.sponges[static_cast<std::size_t>(sponge_layer_[um])];
-      Real v[d3q19::kQ];
-      for (int k = 0; k < d3q19::kQ; ++k)
-        v[k] = f[post(parity, i, k)];
-      const HermiteState<Real> m0 = raw_moments(v);
-      const Real rho = Real(1) + m0.drho;
-      const Real ux = m0.jx / rho, uy = m0.jy / rho, uz = m0.jz / rho;
-      const auto rr = static_cast<Real>(layer.density);
-      // Density-only layers take the cell's own velocity as the reference one.
-      const bool own = !layer.relax_velocity;
-      const Real vx = own ? ux : static_cast<Real>(layer.velocity[0]),
-                 vy = own ? uy : static_cast<Real>(layer.velocity[1]),
-                 vz = own ? uz : static_cast<Real>(layer.velocity[2]);
-      HermiteState<Real> d;
-      d.drho = rho - rr;
-      d.jx = m0.jx - rr * vx;
-      d.jy = m0.jy - rr * vy;
-      d.jz = m0.jz - rr * vz;
-      d.axx = rho * ux * ux - rr * vx * vx;
-      d.ayy = rho * uy * uy - rr * vy * vy;
-      d.azz = rho * uz * uz - rr * vz * vz;
-      d.axy = rho * ux * uy - rr * vx * vy;
-      d.axz = rho * ux * uz - rr * vx * vz;
-      d.ayz = rho * uy * uz - rr * vy * vz;
-      Real diff[d3q19::kQ];
-      reconstruct(d, diff);
-      const Real sigma = sponge_sigma_[um];
-      for (int k = 0; k < d3q19::kQ; ++k)
-        f[post(parity, i, k)] = v[k] - sigma * diff[k];
-      if (parity == 0) refresh_x_halo(i);
-    }
-  }
-
-  // Pass 5: fill the populations that streaming could not deliver. Sources are post-collision
+  // Pass 4: fill the populations that streaming could not deliver. Sources are post-collision
   // slots of fluid cells and destinations are incoming slots of boundary links; the two sets
   // are disjoint, so the copies can run in any order.
   void fill_boundaries(int parity) {
@@ -688,9 +862,15 @@ class SolverImpl final : public Solver {
   std::vector<Run> runs_;
   std::vector<std::int64_t> fluid_cells_;
   LinkTable links_[2];
-  std::vector<std::int64_t> sponge_cell_;
+  std::vector<std::int64_t> sponge_cell_;  // sorted storage indices of the sponge cells
   std::vector<Real> sponge_sigma_;
   std::vector<int> sponge_layer_;
+  std::vector<Real> run_sigma_;  // sigma of the cells of the sponge runs (Run::sigma_offset)
+  std::vector<SpongeReference<Real>> sponge_reference_;  // per layer
+  std::vector<Real> forced_force_;                       // forces_ as Real, fx | fy | fz
+  std::vector<std::int64_t> forced_in_sponge_;           // forced cells (m) inside a layer
+  std::vector<int> forced_sponge_layer_;                 // ... their layer
+  std::vector<Real> forced_sponge_sigma_;                // ... and strength
   std::vector<Real> forced_buffer_;
 };
 

@@ -194,7 +194,7 @@ ActuatorDiskFlow::ActuatorDiskFlow(const DiskFlowSettings& settings,
   config.threads = settings.threads;
   const Vec3 inflow = to_vec3(conditions.wind_m_s * (units_.dt_s() / dx));
   const int sponge = settings.sponge_cells > 0 ? settings.sponge_cells
-                                               : std::max(4, settings.cells_per_radius / 2);
+                                               : std::max(16, settings.cells_per_radius / 2);
   // The tunnel axis: the main wind direction, z (the shaft) in hover.
   int tunnel_axis = 2;
   if (wind > 0.0) w_hat.cwiseAbs().maxCoeff(&tunnel_axis);
@@ -486,6 +486,7 @@ DiskFlowRun ActuatorDiskFlow::run(const std::vector<airloads::RotorDiskState>& r
     scales(static_cast<Eigen::Index>(2 * n + 1)) = 1e-3;
   }
   SteadyStateDetector detector(window_samples, settings_.steady_tolerance, scales);
+  ConvergenceEstimate eta(window_samples);
   // Time averages of the returned maps over the same window, per rotor packed as
   // [M2cn; M2cc; M2cm; lambda; thrust; torque].
   std::vector<MovingWindow> averages(rotors.size(), MovingWindow(window_samples));
@@ -531,7 +532,7 @@ DiskFlowRun ActuatorDiskFlow::run(const std::vector<airloads::RotorDiskState>& r
   std::int64_t next_progress = settings_.progress_interval_steps;
   while (steps < settings_.max_steps) {
     const auto n_steps = static_cast<int>(std::min(chunk, settings_.max_steps - steps));
-    solver_->step(n_steps);
+    solver_->step(n_steps, /*check_last=*/false);
     steps += n_steps;
     const bool sample_now = steps % settings_.sample_interval_steps == 0;
     const bool update_now =
@@ -548,6 +549,7 @@ DiskFlowRun ActuatorDiskFlow::run(const std::vector<airloads::RotorDiskState>& r
     if (!ramp_done && steps >= ramp_steps) {
       ramp_done = true;
       detector.reset();  // the ramp is not part of the steady state
+      eta.clear();
       for (auto& a : averages)
         a.clear();
     }
@@ -572,6 +574,7 @@ DiskFlowRun ActuatorDiskFlow::run(const std::vector<airloads::RotorDiskState>& r
       }
       detector.add(q);
       measure = detector.measure();
+      if (ramp_done) eta.add(static_cast<double>(steps), measure);
       if (ramp_done && detector.steady()) {
         converged = true;
         break;
@@ -586,6 +589,11 @@ DiskFlowRun ActuatorDiskFlow::run(const std::vector<airloads::RotorDiskState>& r
       p.steady_tolerance = settings_.steady_tolerance;
       p.elapsed_s = std::chrono::duration<double>(clock::now() - start).count();
       p.mlups = p.elapsed_s > 0.0 ? cells * static_cast<double>(steps) / p.elapsed_s / 1e6 : 0.0;
+      const double left = eta.steps_left(settings_.steady_tolerance);
+      if (std::isfinite(left)) {
+        p.estimated_steps_left = std::min(left, static_cast<double>(settings_.max_steps - steps));
+        p.estimated_time_left_s = p.estimated_steps_left * p.elapsed_s / static_cast<double>(steps);
+      }
       const Eigen::VectorXd latest = detector.window().size() > 0
                                          ? detector.window().mean()
                                          : Eigen::VectorXd::Zero(scales.size());
@@ -596,6 +604,9 @@ DiskFlowRun ActuatorDiskFlow::run(const std::vector<airloads::RotorDiskState>& r
       progress(p);
     }
   }
+
+  // The periodic divergence checks left the last few steps unchecked.
+  solver_->check_divergence();
 
   // Time-averaged results over the last window (what was sampled of it if the run stopped
   // before a full window).

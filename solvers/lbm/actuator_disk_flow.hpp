@@ -14,6 +14,7 @@
 #include <cstdint>
 #include <filesystem>
 #include <functional>
+#include <limits>
 #include <memory>
 #include <optional>
 #include <string>
@@ -54,9 +55,13 @@ struct DiskFlowSettings {
   double relaxation_time = 0.505;     // tau; lattice viscosity (tau - 1/2)/3
   double smagorinsky_constant = 0.1;
   Precision precision = Precision::Double;
-  double kernel_width_cells = 1.5;  // Gaussian width w of the disk-normal spreading
-  int sponge_cells = 0;             // 0: auto, max(4, cells_per_radius / 2): half a radius
-  double sponge_strength = 0.5;
+  // Gaussian width w of the disk-normal spreading. The spread disk is a stack of thin disks,
+  // and in edgewise flight a stack induces less downwash than one disk (Prandtl's biplane
+  // effect): at 16 cells per radius the mean inflow at mu = 0.3 fell 10 % below Glauert with
+  // w = 1.5 and 5 % with w = 0.75 (docs/lbm.md "Forward flight"), so the default is 0.75.
+  double kernel_width_cells = 0.75;
+  int sponge_cells = 0;  // 0: auto, max(16, cells_per_radius / 2) (SpongeLayer defaults)
+  double sponge_strength = 0.2;
   double steady_tolerance = 1e-4;       // std / |mean| of every disk quantity over the window
   int steady_window_steps = 0;          // 0: auto, the time the air at u_ref needs for 2 R
   int sample_interval_steps = 10;       // disk quantities sampled (and averaged) every this many
@@ -77,6 +82,11 @@ struct DiskFlowProgress {
   double steady_tolerance = 0.0;
   double elapsed_s = 0.0;
   double mlups = 0.0;
+  // Estimated steps and wall time until steady: the decay of the steady-state measure
+  // extrapolated to the tolerance (ConvergenceEstimate), capped by max_steps; NaN while no
+  // estimate exists (window filling, measure not decreasing).
+  double estimated_steps_left = std::numeric_limits<double>::quiet_NaN();
+  double estimated_time_left_s = std::numeric_limits<double>::quiet_NaN();
   std::vector<double> thrust_N;  // per rotor, latest sample
   std::vector<double> inflow_ratio_mean;
 };

@@ -112,10 +112,11 @@ ROTORCOUPLE_LBM_INLINE HermiteState<Real> raw_moments(const Real (&f)[d3q19::kQ]
 }
 
 // One cell: incoming shifted populations f, force density F (lattice units, momentum per cell
-// per step; ignored unless kForced), post-collision shifted populations out.
+// per step; ignored unless kForced); returns the post-collision Hermite moments.
 template <typename Real, bool kForced, bool kSmagorinsky>
-ROTORCOUPLE_LBM_INLINE void collide(const Real (&f)[d3q19::kQ], Real (&out)[d3q19::kQ],
-                                    const CollisionParameters<Real>& p, Real fx, Real fy, Real fz) {
+ROTORCOUPLE_LBM_INLINE HermiteState<Real> collide_moments(const Real (&f)[d3q19::kQ],
+                                                          const CollisionParameters<Real>& p,
+                                                          Real fx, Real fy, Real fz) {
   constexpr Real cs2 = Real(d3q19::kCs2);
   const HermiteState<Real> m = raw_moments(f);
   const Real rho = Real(1) + m.drho;
@@ -168,7 +169,47 @@ ROTORCOUPLE_LBM_INLINE void collide(const Real (&f)[d3q19::kQ], Real (&out)[d3q1
     h.jy = m.jy;
     h.jz = m.jz;
   }
-  reconstruct(h, out);
+  return h;
+}
+
+// collide_moments, rebuilt into post-collision shifted populations out.
+template <typename Real, bool kForced, bool kSmagorinsky>
+ROTORCOUPLE_LBM_INLINE void collide(const Real (&f)[d3q19::kQ], Real (&out)[d3q19::kQ],
+                                    const CollisionParameters<Real>& p, Real fx, Real fy, Real fz) {
+  reconstruct(collide_moments<Real, kForced, kSmagorinsky>(f, p, fx, fy, fz), out);
+}
+
+// Sponge relaxation of a post-collision state in moment space:
+//   f -= sigma (f^eq(rho, u) - f^eq(rho_ref, u_ref))
+// with rho, u the post-collision density and velocity (j/rho); kOwnVelocity (a density-only
+// layer) takes u_ref = u. Both equilibria are regularized states, so the difference is one more
+// set of ten Hermite moments and the sponge folds into the collision of the sponge cells (no
+// second pass over their populations). Reference state as plain scalars: the vectoriser
+// needs them so.
+template <bool kOwnVelocity, typename Real>
+ROTORCOUPLE_LBM_INLINE void relax_toward(HermiteState<Real>& h, Real sigma, Real rr, Real ref_x,
+                                         Real ref_y, Real ref_z) {
+  const Real rho = Real(1) + h.drho;
+  const Real inv_rho = Real(1) / rho;
+  const Real ux = h.jx * inv_rho, uy = h.jy * inv_rho, uz = h.jz * inv_rho;
+  const Real vx = kOwnVelocity ? ux : ref_x;
+  const Real vy = kOwnVelocity ? uy : ref_y;
+  const Real vz = kOwnVelocity ? uz : ref_z;
+  // The equilibrium moments (drho, j, A = rho u u) of both states; h's own A is not used.
+  const Real axx = h.jx * ux - rr * vx * vx, ayy = h.jy * uy - rr * vy * vy,
+             azz = h.jz * uz - rr * vz * vz;
+  const Real axy = h.jx * uy - rr * vx * vy, axz = h.jx * uz - rr * vx * vz,
+             ayz = h.jy * uz - rr * vy * vz;
+  h.drho -= sigma * (rho - rr);
+  h.jx -= sigma * (h.jx - rr * vx);
+  h.jy -= sigma * (h.jy - rr * vy);
+  h.jz -= sigma * (h.jz - rr * vz);
+  h.axx -= sigma * axx;
+  h.ayy -= sigma * ayy;
+  h.azz -= sigma * azz;
+  h.axy -= sigma * axy;
+  h.axz -= sigma * axz;
+  h.ayz -= sigma * ayz;
 }
 
 // Shifted equilibrium fbar_k^eq(rho, u) (second-order Maxwellian, Krueger et al. 2017, Eq. 3.54).

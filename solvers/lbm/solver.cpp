@@ -178,12 +178,12 @@ const CellForce* Solver::find_force(std::int64_t storage_index) const {
   return &forces_[static_cast<std::size_t>(it - force_index_.begin())];
 }
 
-void Solver::step(int n) {
+void Solver::step(int n, bool check_last) {
   for (int s = 0; s < n; ++s) {
     advance_one();
     ++step_;
     const int interval = config_.divergence_check_interval;
-    if (interval > 0 && (step_ % interval == 0 || s == n - 1)) check_divergence();
+    if (interval > 0 && (step_ % interval == 0 || (check_last && s == n - 1))) check_divergence();
   }
 }
 

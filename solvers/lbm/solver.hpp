@@ -6,16 +6,17 @@
 // ICPP 2009), so one set of 19 populations per cell is stored and every step reads and writes
 // each of them once (38 accesses per cell); structure-of-arrays storage in double or float.
 //
-// A time step is a fixed sequence of passes; only the first touches every cell:
+// A time step is a fixed sequence of passes; only the bulk pass touches every cell:
 //   1. forced cells: their full forced collision is computed from their incoming populations
 //      into a side buffer (a force term in the bulk loop would make it compute-bound);
-//   2. bulk collide-and-stream over fluid runs of each x-row (branch-free, vectorised);
+//   2. bulk collide-and-stream over fluid runs of each x-row (branch-free, vectorised); cells of
+//      a sponge layer form runs of their own whose collision also relaxes the post-collision
+//      state toward the layer's reference (ten more moment operations, no second pass);
 //   3. forced cells: the buffered post-collision populations replace the bulk result, which is
-//      exactly the forced collision of those cells;
-//   4. sponge cells: post-collision equilibria relaxed toward the layer's reference state;
-//   5. boundary links: the populations streaming could not deliver are filled in.
+//      exactly the forced collision of those cells (with the sponge if they lie in one);
+//   4. boundary links: the populations streaming could not deliver are filled in.
 // Because the collision conserves mass and momentum and every pass after the bulk is local to
-// the boundary, sponge or forced cells, the bulk loop is the same as for a periodic box.
+// the boundary or forced cells, the sponge-free bulk loop is the same as for a periodic box.
 
 #include <cstdint>
 #include <filesystem>
@@ -40,10 +41,14 @@ int bytes_per_value(Precision precision);
 // sigma = strength (1 - d/thickness)^2, d the distance of the cell centre from the face.
 // The smooth ramp keeps the layer itself from reflecting (Xu & Sagaut, J. Comput. Phys. 245,
 // 14-42, 2013, Sec. 3).
+// The defaults (16 cells, strength 0.2) reflect less than 5 % of a pressure pulse at every
+// angle of incidence, with and without a mean flow through the face (tests/lbm/slow/
+// test_outflow_reflection.cpp: 3.3 % at a face, 4.3 % toward a corner); 8 cells at 0.5 reflect
+// 6 % at normal and 14 % at oblique incidence.
 struct SpongeLayer {
   Face face = Face::XMax;
-  int thickness_cells = 8;
-  double strength = 0.1;         // relaxation per step at the face, 0 < strength <= 1
+  int thickness_cells = 16;
+  double strength = 0.2;         // relaxation per step at the face, 0 < strength <= 1
   double density = 1.0;          // reference density (lattice units)
   Vec3 velocity{0.0, 0.0, 0.0};  // reference velocity (lattice units)
   // false: density only, f_k -= sigma (f_k^eq(rho, u) - f_k^eq(rho_ref, u)) with the cell's own
@@ -113,9 +118,11 @@ class Solver {
   void clear_forces();
   std::span<const CellForce> forces() const { return forces_; }
 
-  // Advances n steps; checks for divergence every divergence_check_interval steps and after
-  // the last one (throws DivergenceError).
-  void step(int n = 1);
+  // Advances n steps; checks for divergence every divergence_check_interval steps (of the
+  // step count) and, with check_last, after the last one (throws DivergenceError). A caller
+  // that advances in short chunks (the actuator-disk driver, 10 steps between samples) passes
+  // check_last = false and checks once at its end: a full check costs half a time step.
+  void step(int n = 1, bool check_last = true);
   // Throws DivergenceError if any fluid cell is non-finite or outside the density range.
   virtual void check_divergence() const = 0;
 
@@ -128,6 +135,9 @@ class Solver {
   // wrap; on other axes the point must lie within [0, n-1] (std::out_of_range otherwise).
   FlowSample sample(const Vec3& point) const;
   FlowSnapshot snapshot() const;
+  // Bytes the solver holds: populations (with halo and padding) plus the cell, run, sponge,
+  // force and boundary-link tables.
+  virtual std::size_t memory_bytes() const = 0;
   // Momentum the fluid gave solid object `id` in the last step (momentum exchange; Ladd 1994).
   Vec3 object_force(int id) const;
 

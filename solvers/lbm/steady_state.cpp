@@ -92,4 +92,38 @@ double SteadyStateDetector::measure() const {
   return worst;
 }
 
+ConvergenceEstimate::ConvergenceEstimate(std::size_t capacity) : capacity_(capacity) {
+  if (capacity_ < 4) throw std::invalid_argument("ConvergenceEstimate: capacity must be >= 4");
+}
+
+void ConvergenceEstimate::add(double step, double measure) {
+  if (!(measure > 0.0) || !std::isfinite(measure) || !std::isfinite(step)) return;
+  if (points_.size() == capacity_) points_.pop_front();
+  points_.emplace_back(step, std::log(measure));
+}
+
+double ConvergenceEstimate::steps_left(double tolerance) const {
+  constexpr double none = std::numeric_limits<double>::quiet_NaN();
+  if (points_.size() < 4 || !(tolerance > 0.0)) return none;
+  const auto n = static_cast<double>(points_.size());
+  double st = 0.0, sl = 0.0;
+  for (const auto& [t, l] : points_) {
+    st += t;
+    sl += l;
+  }
+  const double tm = st / n, lm = sl / n;
+  double stt = 0.0, stl = 0.0;
+  for (const auto& [t, l] : points_) {
+    stt += (t - tm) * (t - tm);
+    stl += (t - tm) * (l - lm);
+  }
+  if (!(stt > 0.0)) return none;
+  const double slope = stl / stt;  // d log(measure) / d step
+  if (!(slope < 0.0)) return none;
+  // From the fitted line at the latest step, not from the latest (noisy) point.
+  const double t_last = points_.back().first;
+  const double l_last = lm + slope * (t_last - tm);
+  return std::max(0.0, (std::log(tolerance) - l_last) / slope);
+}
+
 }  // namespace rotorcouple::lbm

@@ -12,6 +12,7 @@
 #include <Eigen/Core>
 #include <cstddef>
 #include <deque>
+#include <utility>
 #include <vector>
 
 namespace rotorcouple::lbm {
@@ -57,6 +58,25 @@ class SteadyStateDetector {
   MovingWindow window_;
   double tolerance_;
   Eigen::VectorXd scales_;
+};
+
+// Estimated steps until the steady-state measure falls below the tolerance, for the progress
+// display: the measure of a flow settling toward its steady state decays roughly exponentially
+// (the slowest mode of the start-up transient), so log(measure) is fitted by least squares
+// against the step over the last `capacity` points and extrapolated to log(tolerance).
+class ConvergenceEstimate {
+ public:
+  explicit ConvergenceEstimate(std::size_t capacity = 32);
+  // Non-finite or non-positive measures (window not yet full) are ignored.
+  void add(double step, double measure);
+  void clear() { points_.clear(); }
+  // Steps still needed (>= 0); NaN while fewer than 4 points are known or while the measure
+  // does not decrease (no estimate).
+  double steps_left(double tolerance) const;
+
+ private:
+  std::size_t capacity_;
+  std::deque<std::pair<double, double>> points_;  // (step, log measure)
 };
 
 }  // namespace rotorcouple::lbm

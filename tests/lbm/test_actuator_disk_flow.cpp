@@ -84,6 +84,9 @@ TEST(ActuatorDiskFlow, StepLimitGivesNotConvergedWithAMessage) {
       flow.run({state}, DiskLoadMode::uniform_thrust, [&](const DiskFlowProgress& p) {
         ++calls;
         EXPECT_EQ(p.max_steps, 50);
+        // Still in the start-up ramp (one 60-step window): no time estimate yet.
+        EXPECT_TRUE(std::isnan(p.estimated_time_left_s));
+        EXPECT_TRUE(std::isnan(p.estimated_steps_left));
       });
   EXPECT_FALSE(run.converged);
   EXPECT_EQ(run.steps, 50);

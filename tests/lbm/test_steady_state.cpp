@@ -77,5 +77,22 @@ TEST(LbmSteadyState, BadArguments) {
   EXPECT_THROW(d.add(Eigen::VectorXd::Zero(3)), std::invalid_argument);
 }
 
+TEST(LbmConvergenceEstimate, ExtrapolatesAnExponentialDecayToTheTolerance) {
+  // measure = 0.1 exp(-t/200): reaches 1e-3 at t = 200 ln(100) = 921.0.
+  ConvergenceEstimate e(16);
+  EXPECT_TRUE(std::isnan(e.steps_left(1e-3)));
+  e.add(0.0, std::numeric_limits<double>::infinity());  // window not full yet: ignored
+  for (int t = 0; t <= 300; t += 20)
+    e.add(t, 0.1 * std::exp(-t / 200.0));
+  EXPECT_NEAR(e.steps_left(1e-3), 200.0 * std::log(100.0) - 300.0, 1e-9);
+  EXPECT_DOUBLE_EQ(e.steps_left(1.0), 0.0);  // already below
+  // A measure that grows gives no estimate.
+  ConvergenceEstimate rising(8);
+  for (int t = 0; t < 8; ++t)
+    rising.add(t, 1e-2 * (1.0 + t));
+  EXPECT_TRUE(std::isnan(rising.steps_left(1e-3)));
+  EXPECT_THROW(ConvergenceEstimate(3), std::invalid_argument);
+}
+
 }  // namespace
 }  // namespace rotorcouple::lbm

@@ -16,13 +16,17 @@
 // front of the sponges, where the reflection is largest (it has not spread yet).
 //
 // Measured with this method (tau = 0.51, pulse sigma = 2.5 cells, reflected / incident):
-//   sponge 8 cells, strength 0.5 (docs/lbm.md default): face 6.2 %, corner 13.7 %;
+//   sponge 8 cells, strength 0.5 (the default until 2026-12): face 6.2 %, corner 13.7 %;
 //     with U = 0.08: downstream 4.4 %, upstream 9.2 %, corner 12.2 %
-//   sponge 16 cells, strength 0.2: face 3.3 %, corner 4.3 %;
+//   sponge 8 cells, strength 0.2: face 6.8 %, corner 11.4 %; U = 0.08: 6.5, 7.6, 10.3 %
+//   sponge 12 cells, strength 0.2: face 3.1 %, corner 4.9 %; U = 0.08: 2.8, 4.0, 4.8 %
+//   sponge 16 cells, strength 0.2 (SpongeLayer defaults): face 3.3 %, corner 4.3 %;
 //     with U = 0.08: downstream 2.9 %, upstream 4.0 %, corner 4.0 %
+//   sponge 16 cells, strength 0.3: face 3.5 %, corner 5.2 %
 //   sponge 24 cells, strength 0.1 (96-cell box): face 2.0 %, corner 2.3 %
 // The 8-cell layer meets 5 % for plane waves at normal incidence only; oblique waves (the corners
-// of a rotor's box) need about 16 cells at strength 0.2, which this test asserts.
+// of a rotor's box) need about 16 cells at strength 0.2, which are the defaults of SpongeLayer
+// (and of the actuator-disk boxes); this test asserts the defaults.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -38,9 +42,8 @@ namespace q = rotorcouple::lbm::d3q19;
 
 namespace {
 
-constexpr int kBox = 64;           // test box, cells per side (x, y)
-constexpr int kSponge = 16;        // sponge thickness, cells
-constexpr double kStrength = 0.2;  // sponge strength at the face
+constexpr int kBox = 64;                                     // test box, cells per side (x, y)
+constexpr int kSponge = lbm::SpongeLayer{}.thickness_cells;  // default thickness (16 cells)
 constexpr double kAmplitude = 1e-3;
 constexpr double kSigma = 2.5;  // Gaussian width of the pulse, cells
 
@@ -53,7 +56,10 @@ std::unique_ptr<lbm::Solver> pulse_box(int n, double centre, double U) {
   c.threads = 1;
   for (int f = 0; f < 4; ++f) {
     c.faces[static_cast<std::size_t>(f)] = {lbm::BoundaryType::Outflow, {}};
-    c.sponges.push_back({static_cast<lbm::Face>(f), kSponge, kStrength, 1.0, {U, 0.0, 0.0}});
+    lbm::SpongeLayer layer;  // default thickness and strength
+    layer.face = static_cast<lbm::Face>(f);
+    layer.velocity = {U, 0.0, 0.0};
+    c.sponges.push_back(layer);
   }
   auto s = lbm::Solver::create(c);
   s->initialize([&](const lbm::CellIndex& x) {
