@@ -17,6 +17,7 @@
 #include <numbers>
 #include <ostream>
 
+#include "adapters/fv_memory_adapter.hpp"
 #include "adapters/lbm_memory_adapter.hpp"
 #include "airloads/map_io.hpp"
 #include "cli/application.hpp"
@@ -45,16 +46,19 @@ std::string duration_text(double s) {
   return format("%.1f h", s / 3600.0);
 }
 
-lbm::DiskLoadMode disk_load_mode(coupler::CfdLoadMode mode) {
+// The case's /cfd/load mode as the load mode of a built-in solver (lbm:: or fv::DiskLoadMode,
+// which name the same three modes).
+template <typename Mode>
+Mode disk_load_mode(coupler::CfdLoadMode mode) {
   switch (mode) {
     case coupler::CfdLoadMode::trim_airloads:
-      return lbm::DiskLoadMode::airload_map;
+      return Mode::airload_map;
     case coupler::CfdLoadMode::uniform:
-      return lbm::DiskLoadMode::uniform_thrust;
+      return Mode::uniform_thrust;
     case coupler::CfdLoadMode::blade_element:
       break;
   }
-  return lbm::DiskLoadMode::blade_element;
+  return Mode::blade_element;
 }
 
 // The rotors' state for the CFD: one trim (if the case has one) or the given controls, with the
@@ -124,6 +128,10 @@ class Progress {
                                                " (to " + format("%.0e", p.steady_tolerance) + ")"
                                          : ", steady: window filling";
     s += ", " + duration_text(p.elapsed_s);
+    // The solver's estimate (the fall rate of its steady measure) when it has one; the step limit
+    // always bounds it.
+    if (std::isfinite(p.estimated_time_left_s))
+      s += ", about " + duration_text(p.estimated_time_left_s) + " left";
     if (p.step > 0 && p.max_steps > p.step)
       s += ", at most " +
            duration_text(p.elapsed_s * static_cast<double>(p.max_steps - p.step) /
@@ -166,20 +174,31 @@ int run_cfd(const Arguments& args, std::ostream& out, std::ostream& err) {
   const coupler::CfdLoadSettings& load = c.cfd.load;
   std::unique_ptr<adapters::CfdAdapter> adapter;
   adapters::LbmMemoryAdapter* lbm_adapter = nullptr;
+  adapters::FvMemoryAdapter* fv_adapter = nullptr;
   if (c.cfd.solver == coupler::CfdSolver::lbm) {
     auto a = std::make_unique<adapters::LbmMemoryAdapter>(
-        coupler::lbm_adapter_settings(c, disk_load_mode(load.mode)));
+        coupler::lbm_adapter_settings(c, disk_load_mode<lbm::DiskLoadMode>(load.mode)));
     lbm_adapter = a.get();
+    adapter = std::move(a);
+  } else if (c.cfd.solver == coupler::CfdSolver::fv) {
+    auto a = std::make_unique<adapters::FvMemoryAdapter>(
+        coupler::fv_adapter_settings(c, disk_load_mode<fv::DiskLoadMode>(load.mode)));
+    fv_adapter = a.get();
     adapter = std::move(a);
   } else {
     adapter = coupler::make_cfd_adapter(c);
     if (load.mode != coupler::CfdLoadMode::blade_element)
       throw coupler::CaseError(c.file.string(), "/cfd/load/mode",
                                "\"" + std::string(coupler::to_string(load.mode)) + "\"",
-                               "\"blade-element\": a prescribed loading needs the \"lbm\" solver");
+                               "\"blade-element\": a prescribed loading needs a built-in solver "
+                               "(\"lbm\" or \"fv\")");
   }
-  if (vtk_file && !lbm_adapter)
-    throw InputError("", "command line", "--vtk", "no --vtk: only the \"lbm\" solver writes VTK");
+  if (vtk_file && !lbm_adapter && !fv_adapter)
+    throw InputError("", "command line", "--vtk",
+                     "no --vtk: only the built-in solvers (\"lbm\", \"fv\") write VTK");
+  // The finite-volume solver writes a VTK rectilinear grid (.vtr), the LBM an image (.vti).
+  if (vtk_file && fv_adapter && vtk_file->extension() == ".vti" && !args.option("vtk"))
+    vtk_file->replace_extension(".vtr");
 
   std::vector<airloads::DiskGrid> grids;
   for (std::size_t i = 0; i < c.rotors.size(); ++i)
@@ -233,7 +252,10 @@ int run_cfd(const Arguments& args, std::ostream& out, std::ostream& err) {
   }
   if (vtk_file) {
     if (vtk_file->has_parent_path()) std::filesystem::create_directories(vtk_file->parent_path());
-    lbm_adapter->write_vtk(*vtk_file);
+    if (lbm_adapter)
+      lbm_adapter->write_vtk(*vtk_file);
+    else
+      fv_adapter->write_vtk(*vtk_file);
     files.push_back(vtk_file->string());
   }
   const double wall_s = std::chrono::duration<double>(Clock::now() - start).count();
@@ -262,6 +284,20 @@ int run_cfd(const Arguments& args, std::ostream& out, std::ostream& err) {
         {"mlups", d.wall_time_s > 0.0 ? static_cast<double>(size.cells()) *
                                             static_cast<double>(d.steps) / d.wall_time_s / 1e6
                                       : 0.0}};
+  }
+  if (fv_adapter) {
+    const fv::ActuatorDiskFlow& flow = *fv_adapter->flow();
+    const fv::Grid& grid = flow.grid();
+    const double radius = request.rotors.front().geometry.radius_m;
+    j["grid"] = {{"cells", {grid.n(0), grid.n(1), grid.n(2)}},
+                 {"fine_spacing_m", radius / flow.settings().cells_per_radius},
+                 {"reynolds_number", flow.settings().reynolds_number},
+                 {"kinematic_viscosity_m2_s", flow.kinematic_viscosity_m2_s()},
+                 {"convection", fv::to_string(flow.settings().convection)},
+                 {"seconds_per_cell_iteration",
+                  d.steps > 0 ? d.wall_time_s / (static_cast<double>(grid.cells()) *
+                                                 static_cast<double>(d.steps))
+                              : 0.0}};
   }
   j["rotors"] = nlohmann::json::array();
   std::string text;
@@ -301,6 +337,7 @@ int run_cfd(const Arguments& args, std::ostream& out, std::ostream& err) {
         << coupler::to_string(load.mode) << ": " << (d.converged ? "steady" : "NOT steady")
         << " after " << d.steps << " steps, " << duration_text(d.wall_time_s) << "\n";
     if (lbm_adapter) out << lbm_adapter->describe();
+    if (fv_adapter) out << fv_adapter->describe();
     out << d.message << "\n" << text << "maps: " << output_dir.string() << "\n";
   }
   if (!d.converged) err << "rotorcouple cfd: not converged: " << d.message << "\n";

@@ -75,6 +75,11 @@ void check_settings(const DiskFlowSettings& s) {
   if (!(s.growth_ratio >= 1.0 && s.growth_ratio <= 1.5))
     bad_setting("growth_ratio", s.growth_ratio, "in [1, 1.5]");
   if (!(s.reynolds_number > 0.0)) bad_setting("reynolds_number", s.reynolds_number, "> 0");
+  if (!(s.momentum_relaxation > 0.0 && s.momentum_relaxation <= 1.0))
+    bad_setting("momentum_relaxation", s.momentum_relaxation, "in (0, 1] (0.8-0.95 usual)");
+  if (s.momentum_sweeps < 1) bad_setting("momentum_sweeps", s.momentum_sweeps, ">= 1");
+  if (!(s.pressure_tolerance > 0.0 && s.pressure_tolerance < 1.0))
+    bad_setting("pressure_tolerance", s.pressure_tolerance, "in (0, 1)");
   if (!(s.kernel_width_cells >= 0.5 && s.kernel_width_cells <= 4.0))
     bad_setting("kernel_width_cells", s.kernel_width_cells, "in [0.5, 4] (1-2 usual)");
   if (!(s.steady_tolerance > 0.0)) bad_setting("steady_tolerance", s.steady_tolerance, "> 0");
@@ -179,6 +184,8 @@ ActuatorDiskFlow::ActuatorDiskFlow(const DiskFlowSettings& settings,
   fs.convection = settings_.convection;
   fs.momentum_relaxation = settings_.momentum_relaxation;
   fs.pressure_relaxation = settings_.pressure_relaxation;
+  fs.momentum_sweeps = settings_.momentum_sweeps;
+  fs.pressure_tolerance = settings_.pressure_tolerance;
   fs.divergence_speed_m_s = 50.0 * reference_velocity_m_s_;
   solver_ = std::make_unique<FlowSolver>(std::move(grid), fs, boundaries);
   solver_->initialise(settings_.boundaries == DomainBoundaries::free_air || main_axis != 2 ? wind

@@ -52,11 +52,19 @@ struct DiskFlowSettings {
   Eigen::Vector3d domain_hi_R{12.0, 12.0, 10.0};
   double growth_ratio = 1.15;
   DomainBoundaries boundaries = DomainBoundaries::free_air;
-  double reynolds_number = 500.0;     // U_ref R / nu
+  // U_ref R / nu. 100: higher values have no stable steady laminar wake on these grids (the
+  // residuals stall at 1e-2 from Re 300 up; docs/fv.md "Effective Reynolds number").
+  double reynolds_number = 100.0;
   double smagorinsky_constant = 0.0;  // 0: laminar
   ConvectionScheme convection = ConvectionScheme::tvd;
-  double momentum_relaxation = 0.8;
+  // SIMPLEC settings (FlowSettings). 0.95 with 6 sweeps: the relaxation is a local pseudo-time
+  // step of alpha/(1 - alpha) convective (or diffusive) cell times, and the slow modes of the
+  // hover flow are the diffusive ones of the large far-field cells; 0.8 with 2 sweeps needs
+  // three times the iterations (docs/fv.md "Convergence").
+  double momentum_relaxation = 0.95;
   double pressure_relaxation = 1.0;
+  int momentum_sweeps = 6;
+  double pressure_tolerance = 1e-2;
   double kernel_width_cells = 1.0;  // Gaussian width w of the disk-normal spreading, in h
   // Steady when (a) the largest scaled flow residual is below steady_tolerance and (b) the
   // inflow maps changed by less than disk_steady_tolerance (max |d lambda| / max |lambda|) over

@@ -17,6 +17,10 @@ constexpr int other_axis(int a, int b) {
   return 3 - a - b;
 }
 
+// Inflow angle (as the sine, u_n / |u|) over which a far-field face blends from the outflow to
+// the entrainment pressure (update_boundary_pressure).
+constexpr double far_field_blend = 0.2;
+
 bool is_pressure_boundary(BoundaryType type) {
   return type == BoundaryType::pressure_outlet || type == BoundaryType::far_field;
 }
@@ -29,6 +33,18 @@ double van_leer(double r) {
 }
 
 }  // namespace
+
+std::string to_string(ConvectionScheme scheme) {
+  switch (scheme) {
+    case ConvectionScheme::upwind:
+      return "upwind";
+    case ConvectionScheme::central:
+      return "central";
+    case ConvectionScheme::tvd:
+      return "tvd";
+  }
+  return "?";
+}
 
 double Residuals::max() const {
   return std::max({momentum[0], momentum[1], momentum[2], continuity});
@@ -342,10 +358,17 @@ void FlowSolver::update_boundary_pressure() {
           double p = b.pressure_Pa / rho;
           if (b.type == BoundaryType::far_field && outward < 0.0) {
             // Entrained fluid arrives with the free stream's total pressure (Bernoulli along a
-            // streamline from the far field): p = p_inf + (|U_inf|^2 - |u|^2)/2.
+            // streamline from the far field): p = p_inf + (|U_inf|^2 - |u|^2)/2; outflow leaves
+            // at p_inf. The switch is blended over inflow angles up to asin(0.2) ~ 12 deg to the
+            // face (theta = 1 for steeper inflow): a hard switch makes faces whose flow is nearly
+            // tangential flip between the two values every iteration and stalls the residuals
+            // (measured: a plateau at 1e-5 instead of convergence to 1e-6, docs/fv.md).
             Eigen::Vector3d u = cell_velocity(cell[0], cell[1], cell[2]);
             u(a) = un;
-            p += 0.5 * (b.velocity_m_s.squaredNorm() - u.squaredNorm());
+            const double speed = u.norm();
+            const double theta =
+                speed > 0.0 ? std::clamp(-outward / (far_field_blend * speed), 0.0, 1.0) : 1.0;
+            p += 0.5 * theta * (b.velocity_m_s.squaredNorm() - u.squaredNorm());
           }
           p_[index(3, ghost[0], ghost[1], ghost[2])] = p;
         }

@@ -24,6 +24,7 @@
 #include <cstdint>
 #include <functional>
 #include <optional>
+#include <string>
 #include <vector>
 
 #include "solvers/fv/grid.hpp"
@@ -33,6 +34,7 @@ namespace rotorcouple::fv {
 
 enum class BoundaryType { velocity_inlet, pressure_outlet, far_field, slip_wall, no_slip_wall };
 enum class ConvectionScheme { upwind, central, tvd };
+std::string to_string(ConvectionScheme scheme);  // "upwind", "central", "tvd"
 enum class BoxFace { x_lo, x_hi, y_lo, y_hi, z_lo, z_hi };
 inline constexpr int box_face_index(int axis, bool high) {
   return 2 * axis + (high ? 1 : 0);

@@ -1,5 +1,6 @@
 // `rotorcouple cfd` (DESIGN.md §5): the CFD alone on a tiny case (6 cells per radius, an
-// 18 x 18 x 24 lattice, a few hundred steps at most). Checks exit codes, the JSON contract and
+// 18 x 18 x 24 lattice, a few hundred steps at most; the finite-volume variant on about 9,000
+// cells). Checks exit codes, the JSON contract and
 // the files written, not the physics (tests/lbm/slow and examples/actuator-disk do that).
 #include <gtest/gtest.h>
 #include <unistd.h>
@@ -128,6 +129,52 @@ TEST(CliCfd, BladeElementModeWithTextOutputAndVtk) {
   EXPECT_NE(r.out.find("rotor disk: CT "), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("load blade-element"), std::string::npos) << r.out;
   EXPECT_GT(fs::file_size(dir / "flow.vti"), 1000u);
+  fs::remove_all(dir);
+}
+
+TEST(CliCfd, FiniteVolumeUniformDiskPrintsTheSameKeys) {
+  // The same tiny disk on the finite-volume solver (4 cells per radius, a 6 x 6 x 8 R box, about
+  // 9,000 cells): the uniform loading goes through FvMemoryAdapter with the same JSON keys as the
+  // LBM run, plus the "grid" block in place of "lattice".
+  const fs::path dir = scratch("fv-uniform");
+  const fs::path c = dir / "tiny-fv.json";
+  std::ofstream(c) << R"({
+  "name": "tiny-disk-fv",
+  "atmosphere": {"density_kg_m3": 1.225, "speed_of_sound_m_s": 340.3},
+  "rotors": [{"name": "disk", "blades": 4, "radius_m": 1.0, "root_cutout_m": 0.2,
+    "omega_rad_s": 150.0, "controls": {"collective_deg": 8.0},
+    "hub": {"type": "articulated"},
+    "blade": {"lock_number": 6.0, "sections": [{"r_R": 0.2, "chord_m": 0.06, "airfoil": "a"}]},
+    "airfoils": {"a": ")" +
+                          source_dir +
+                          R"(/examples/data/naca0012.c81"}}],
+  "comprehensive": {"inflow": "uniform", "azimuth_steps": 12, "radial_elements": 6},
+  "cfd": {"solver": "fv", "load": {"mode": "uniform", "thrust_N": 433.0},
+          "fv": {"cells_per_radius": 4, "domain_R": [6.0, 6.0, 8.0], "stretching_ratio": 1.3,
+                 "steady_tolerance": 0.01, "max_iterations": 150}}
+})";
+  const CliRun r = run_cli({"cfd", c.string(), "--output", (dir / "out").string(), "--json",
+                            "--vtk", (dir / "flow.vtr").string()});
+  ASSERT_TRUE(r.status == rotorcouple::cli::exit_success ||
+              r.status == rotorcouple::cli::exit_not_converged)
+      << r.err << r.out;
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j.at("solver").get<std::string>(), "fv (memory)");
+  EXPECT_EQ(j.at("load_mode").get<std::string>(), "uniform");
+  EXPECT_EQ(j.at("converged").get<bool>(), r.status == rotorcouple::cli::exit_success);
+  for (const char* key : {"case", "steps", "steady_measure", "cfd_wall_time_s", "wall_time_s",
+                          "message", "disk_angle_deg", "output_dir", "files"})
+    EXPECT_TRUE(j.contains(key)) << key;
+  EXPECT_EQ(j.at("grid").at("cells").size(), 3u);
+  EXPECT_NEAR(j.at("grid").at("fine_spacing_m").get<double>(), 0.25, 1e-12);
+  const auto& rotor = j.at("rotors").at(0);
+  // The finite-volume disk carries exactly the prescribed thrust too.
+  EXPECT_NEAR(rotor.at("thrust_N").get<double>(), 433.0, 1e-6);
+  EXPECT_NEAR(rotor.at("momentum_inflow_ratio").get<double>(),
+              std::sqrt(rotor.at("CT").get<double>() / 2.0), 1e-9);
+  EXPECT_GT(rotor.at("inflow_ratio_mean").get<double>(), 0.0);
+  EXPECT_TRUE(fs::exists(dir / "out" / "disk_inflow_cfd.csv"));
+  EXPECT_GT(fs::file_size(dir / "flow.vtr"), 1000u);
   fs::remove_all(dir);
 }
 
