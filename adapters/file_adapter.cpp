@@ -1,11 +1,14 @@
 #include "adapters/file_adapter.hpp"
 
+#include <sys/prctl.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
 #include <algorithm>
 #include <boost/process.hpp>
+#include <boost/process/extend.hpp>
 #include <chrono>
+#include <csignal>
 #include <cstdio>
 #include <cstring>
 #include <regex>
@@ -219,11 +222,21 @@ CfdResult FileAdapter::run(const CfdRequest& request, const CfdProgressCallback&
   // Own process group: a timeout kills the program and anything it started (mpirun, a wrapper
   // script's children), not only the direct child.
   bp::group group;
+  // The program must not outlive us: after a kill -9 of rotorcouple a still running program
+  // would go on writing into <cycle folder>/..., which by then is the folder of the resumed
+  // run's new attempt at the same cycle. Linux delivers SIGKILL to the child when its parent
+  // dies (prctl(2) PR_SET_PDEATHSIG, kept across execve); if the parent died before the call,
+  // the child exits at once. (The signal follows the thread that started the child: run() is
+  // meant to be called from a thread that outlives it, as the coupler does.)
+  const pid_t parent = ::getpid();
+  const auto die_with_parent = bp::extend::on_exec_setup = [parent](auto&) {
+    if (::prctl(PR_SET_PDEATHSIG, SIGKILL) != 0 || ::getppid() != parent) ::_exit(127);
+  };
   bp::child child(bp::exe = program->string(),
                   bp::args = std::vector<std::string>(argv.begin() + 1, argv.end()),
                   (bp::std_in < bp::null), (bp::std_out > stdout_log.string()),
                   (bp::std_err > stderr_log.string()), bp::start_dir = working_directory.string(),
-                  environment, group, launch_error);
+                  environment, group, die_with_parent, launch_error);
   if (launch_error)
     throw FileProtocolError(FileProtocolFailure::launch_failed, program->string(),
                             "cannot start: " + launch_error.message());

@@ -10,7 +10,9 @@
 // cannot be started, exits non-zero (with the last lines of stderr.log), is ended by a signal,
 // runs past the timeout (it is killed, with its process group), or writes missing, partial,
 // wrongly sized or non-finite output. A failed cycle's folder is left as it is for inspection;
-// a later attempt at the same cycle moves it aside to cycle-NNNN.failed-K first.
+// a later attempt at the same cycle moves it aside to cycle-NNNN.attempt-K first. The program
+// dies with this process (SIGKILL via PR_SET_PDEATHSIG on Linux): after a kill -9 of the run no
+// orphan writes into the folder of the resumed attempt.
 //
 // Restart: the adapter remembers the folder of the last cycle that completed; the next request
 // names it in "restart_from", and save_state/restore_state keep it across a resumed run.

@@ -6,6 +6,7 @@
 #include <sstream>
 #include <system_error>
 
+#include "adapters/flow_slice.hpp"
 #include "airloads/input_error.hpp"
 #include "airloads/text_file.hpp"
 #include "solvers/lbm/lbm_error.hpp"
@@ -45,6 +46,7 @@ CfdProgress to_cfd_progress(const lbm::DiskFlowProgress& p) {
   out.steady_measure = p.steady_measure;
   out.steady_tolerance = p.steady_tolerance;
   out.elapsed_s = p.elapsed_s;
+  out.estimated_time_left_s = p.estimated_time_left_s;
   return out;
 }
 
@@ -217,6 +219,24 @@ CfdResult LbmMemoryAdapter::run(const CfdRequest& request, const CfdProgressCall
   result.diagnostics.converged = run.converged;
   result.diagnostics.message = note + run.message;
   check_result(request, result, source);
+  if (!request.work_dir.empty()) {
+    // The slice through the rotor axis for the run's plots, between the first and the last
+    // cell centre of the lattice (velocity_m_s interpolates between centres and rejects points
+    // outside them); samples fall midway between centres.
+    const double dx = flow_->units().dx_m();
+    const lbm::GridSize n = flow_->grid_size();
+    FlowSliceBox box;
+    box.lo_m = flow_->origin_m();
+    box.hi_m = box.lo_m + dx * Eigen::Vector3d(n.nx - 1, n.ny - 1, n.nz - 1);
+    box.spacing_m = dx;
+    std::vector<airloads::RotorGeometry> geometries;
+    for (const airloads::RotorDiskState& r : request.rotors)
+      geometries.push_back(r.geometry);
+    std::filesystem::create_directories(request.work_dir);
+    write_flow_slice(
+        request.work_dir / flow_slice_file_name,
+        [&](const Eigen::Vector3d& p) { return flow_->velocity_m_s(p); }, box, geometries);
+  }
   result.diagnostics.wall_time_s =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return result;

@@ -33,6 +33,9 @@ class LbmMemoryAdapter final : public CfdAdapter {
   // Names of the files save_state writes into its directory.
   static constexpr const char* field_file_name = "lbm-field.rclbm";
   static constexpr const char* setup_file_name = "lbm-setup.json";
+  // Written by run() into the request's work_dir (if it has one): the flow in a plane through
+  // the rotor axis (adapters/flow_slice.hpp), which the run command plots.
+  static constexpr const char* flow_slice_file_name = "flow_slice.dat";
 
   // Settings are checked when the flow is built (first run), where lbm::ActuatorDiskFlow reports
   // a bad value as LbmInputError naming the DiskFlowSettings member.

@@ -185,10 +185,13 @@ class Progress {
 
 int run_run(const Arguments& args, std::ostream& out, std::ostream& err) {
   const std::filesystem::path case_path = args.positional().at(0);
-  const coupler::Case c = coupler::load_case(case_path);
+  coupler::Case c = coupler::load_case(case_path);
   coupler::CoupledRunOptions options;
   options.output_dir =
       args.option("output") ? std::filesystem::absolute(*args.option("output")) : c.output.dir;
+  // Everything the run writes goes under --output, the file adapter's exchange folder
+  // (default <output dir>/cfd-exchange) included: make_cfd_adapter reads it from the case.
+  c.output.dir = options.output_dir;
   options.resume = args.flag("resume");
   options.case_text = airloads::read_text_file(case_path);
   // A resume without a usable restart is bad input: say so before the CFD is set up.
@@ -246,6 +249,15 @@ int run_run(const Arguments& args, std::ostream& out, std::ostream& err) {
     out << "\n";
     for (const auto& rotor : r.rotors)
       out << rotor_summary(rotor);
+    if (!r.history.empty()) {
+      // Like with like (coupler/history.hpp): both maps integrated by one rule on the exchange
+      // grid, next to each side's own integral, whose quadratures differ near the tip.
+      for (const coupler::RotorCycleRecord& rr : r.history.back().rotors)
+        out << "rotor " << rr.name << ": CT on the exchange grid: c_total "
+            << format("%.6f", rr.exchange_total_CT) << ", c_CFD "
+            << format("%.6f", rr.exchange_cfd_CT) << " (own integrals: model "
+            << format("%.6f", rr.CT) << ", CFD " << format("%.6f", rr.cfd_CT) << ")\n";
+    }
     const double n = std::max<double>(1.0, static_cast<double>(r.history.size()));
     out << "\n"
         << r.cycles << " cycles, " << duration_text(cycle_s) << " in all (per cycle "

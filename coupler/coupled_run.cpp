@@ -7,6 +7,7 @@
 #include <limits>
 
 #include "airloads/disk_field.hpp"
+#include "airloads/rotor_loads.hpp"
 #include "airloads/text_file.hpp"
 #include "coupler/acceleration.hpp"
 #include "coupler/cfd_setup.hpp"
@@ -345,6 +346,17 @@ CoupledRunResult run_coupled(const Case& c, adapters::CfdAdapter& cfd,
       rr.cfd_thrust_N = d.thrust_N;
       rr.cfd_torque_Nm = d.torque_Nm;
       rr.cfd_inflow_ratio_mean = d.inflow_ratio_mean;
+      // Both maps' CT by one quadrature on the exchange grid (history.hpp): what the airload
+      // residual compares, integrated.
+      const airloads::RotorDiskState& sent = request.rotors[i];
+      const airloads::OperatingConditions conditions{request.flow.atmosphere.density_kg_m3,
+                                                     request.flow.atmosphere.speed_of_sound_m_s,
+                                                     sent.omega_rad_s};
+      const airloads::BladeAttitudeMaps attitude{sent.motion.pitch_rad, sent.motion.flap_rad};
+      rr.exchange_total_CT =
+          airloads::integrate_rotor_loads(c_total, sent.geometry, conditions, attitude).CT;
+      rr.exchange_cfd_CT =
+          airloads::integrate_rotor_loads(d.airloads, sent.geometry, conditions, attitude).CT;
       rr.airload_residual_l2 = airloads::l2_norm(residuals.back(), weights);
       rr.airload_cfd_l2 = airloads::l2_norm(d.airloads, weights);
       rr.airload_residual_max = airloads::max_abs(residuals.back(), weights);

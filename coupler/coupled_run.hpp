@@ -20,7 +20,7 @@
 //
 // After every cycle: history.csv/json and the rotor maps (maps/) are rewritten, the restart is
 // saved (restart_state.hpp) and the observer is told. Output directory layout: docs in
-// cli/command_run.cpp's help and docs/coupling.md.
+// cli/command_run.cpp's help and docs/coupler.md.
 
 #include <filesystem>
 #include <functional>

@@ -50,6 +50,8 @@ nlohmann::json rotor_json(const RotorCycleRecord& r) {
               {"thrust_N", r.cfd_thrust_N},
               {"torque_Nm", r.cfd_torque_Nm},
               {"inflow_ratio_mean", r.cfd_inflow_ratio_mean}};
+  j["exchange_grid"] = {{"CT_total", number(r.exchange_total_CT)},
+                        {"CT_cfd", number(r.exchange_cfd_CT)}};
   j["residual"] = {{"airload_l2", r.airload_residual_l2},
                    {"airload_max", r.airload_residual_max},
                    {"cfd_airload_l2", r.airload_cfd_l2},
@@ -81,6 +83,13 @@ RotorCycleRecord rotor_from_json(const nlohmann::json& j) {
   r.cfd_thrust_N = cfd.at("thrust_N").get<double>();
   r.cfd_torque_Nm = cfd.at("torque_Nm").get<double>();
   r.cfd_inflow_ratio_mean = cfd.at("inflow_ratio_mean").get<double>();
+  // Histories written before the exchange-grid integrals were recorded have none: NaN.
+  if (const auto e = j.find("exchange_grid"); e != j.end()) {
+    r.exchange_total_CT = number_from(e->at("CT_total"));
+    r.exchange_cfd_CT = number_from(e->at("CT_cfd"));
+  } else {
+    r.exchange_total_CT = r.exchange_cfd_CT = std::numeric_limits<double>::quiet_NaN();
+  }
   const auto& res = j.at("residual");
   r.airload_residual_l2 = res.at("airload_l2").get<double>();
   r.airload_residual_max = res.at("airload_max").get<double>();
@@ -201,7 +210,8 @@ std::string history_csv(const std::vector<CycleRecord>& history) {
         "flap_sin_deg,CT,CQ,CP,FM,thrust_N,torque_Nm,power_W,cfd_CT,cfd_thrust_N,cfd_torque_Nm,"
         "airload_residual_l2,airload_residual_relative,inflow_residual_relative,"
         "max_control_change_deg,converged,trim_evaluations,trim_wall_s,cfd_steps,cfd_residual,"
-        "cfd_wall_s,relaxation,acceleration_columns,coupler_overhead_s,cycle_wall_s\n";
+        "cfd_wall_s,relaxation,acceleration_columns,coupler_overhead_s,cycle_wall_s,"
+        "exchange_total_CT,exchange_cfd_CT\n";
   for (const CycleRecord& c : history) {
     const MeasureResult* controls = c.measure("controls");
     const double change_deg =
@@ -233,7 +243,8 @@ std::string history_csv(const std::vector<CycleRecord>& history) {
          << csv_number(c.trim_wall_s) << ',' << c.cfd_steps << ',' << csv_number(c.cfd_residual)
          << ',' << csv_number(c.cfd_wall_s) << ',' << csv_number(c.relaxation) << ','
          << c.acceleration_columns << ',' << csv_number(c.coupler_overhead_s) << ','
-         << csv_number(c.cycle_wall_s) << '\n';
+         << csv_number(c.cycle_wall_s) << ',' << csv_number(r.exchange_total_CT) << ','
+         << csv_number(r.exchange_cfd_CT) << '\n';
     }
   }
   return os.str();

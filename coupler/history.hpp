@@ -28,6 +28,13 @@ struct RotorCycleRecord {
   double thrust_N = 0.0, torque_Nm = 0.0, power_W = 0.0;
   // What the CFD returned for this rotor.
   double cfd_CT = 0.0, cfd_thrust_N = 0.0, cfd_torque_Nm = 0.0, cfd_inflow_ratio_mean = 0.0;
+  // CT of c_total and of c_CFD, both integrated on the exchange grid by one rule
+  // (airloads::integrate_rotor_loads with the request's pitch and flap maps). CT above is the
+  // comprehensive model's own integral over its element midpoints (the trim's target) and cfd_CT
+  // the CFD's own integral: each differs from these by its quadrature, which near the tip, where
+  // tip loss takes the load to zero, is worth 0.5-3 % on coarse grids. These two compare like
+  // with like: at convergence they differ by no more than the airload residual allows.
+  double exchange_total_CT = 0.0, exchange_cfd_CT = 0.0;
   // Weighted disk norms (coupled_run.hpp) of r = c_CFD − c_total and of c_CFD, and the largest
   // weighted |r| at a grid point; relative = residual_l2 / cfd_l2.
   double airload_residual_l2 = 0.0, airload_cfd_l2 = 0.0, airload_residual_max = 0.0;

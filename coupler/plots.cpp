@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include "airloads/disk_grid.hpp"
+#include "airloads/input_error.hpp"
 #include "airloads/text_file.hpp"
 
 namespace rotorcouple::coupler {
@@ -130,12 +131,37 @@ void write_disk(const fs::path& dir, const RotorMaps& m) {
 }
 
 void write_slice(const fs::path& dir, const fs::path& slice) {
+  // The horizontal axis of the plane is named in the file's header (adapters/flow_slice.hpp):
+  // "# x_m z_m ..." for the x-z plane through the rotor axis, "# y_m z_m ..." for side-by-side
+  // rotors.
+  std::string horizontal = "x [m] (aft)";
+  try {
+    if (airloads::read_text_file(slice).find("\n# y_m") != std::string::npos)
+      horizontal = "y [m] (starboard)";
+  } catch (const InputError&) {
+    return;  // vanished since the caller looked: no script
+  }
   std::ostringstream gp;
-  gp << "# Flow slice written by the CFD in the last cycle.\n"
-        "set terminal pngcairo size 900,800 noenhanced\nset output 'flow_slice.png'\n"
-        "set pm3d map\nset size ratio -1\nset xlabel 'x [m]'\nset ylabel 'z [m]'\n"
-        "set palette rgbformulae 33,13,10\nset title 'flow slice'\nsplot "
-     << quoted(slice.string()) << " using 1:2:3 with pm3d notitle\n";
+  gp << "# Flow in a plane through the rotor axis, from the CFD's field of the last cycle:\n"
+        "# velocity magnitude and vertical velocity w (negative: downwash).\n"
+        "set terminal pngcairo size 1300,700 noenhanced\nset output 'flow_slice.png'\n"
+        "set multiplot layout 1,2\n"
+        "set pm3d map corners2color c1\nset size ratio -1\nunset key\nset autoscale xfix\nset "
+        "autoscale yfix\nset xlabel "
+     << quoted(horizontal)
+     << "\nset ylabel 'z [m] (up)'\n"
+        "set palette rgbformulae 33,13,10\nset cblabel '|u| [m/s]'\n"
+        "set title 'velocity magnitude'\nsplot "
+     << quoted(slice.string())
+     << " using 1:2:3 with pm3d notitle\n"
+        "set palette defined (-1 'blue', 0 'white', 1 'red')\nset cblabel 'w [m/s]'\n"
+        "stats "
+     << quoted(slice.string())
+     << " using 4 nooutput\n"
+        "w_max = (abs(STATS_min) > abs(STATS_max) ? abs(STATS_min) : abs(STATS_max))\n"
+        "set cbrange [-w_max:w_max]\n"
+        "set title 'vertical velocity w'\nsplot "
+     << quoted(slice.string()) << " using 1:2:4 with pm3d notitle\nunset multiplot\n";
   airloads::write_text_file_atomically(dir / "flow_slice.gp", gp.str());
 }
 

@@ -8,8 +8,10 @@
 //                                           (ψ = 0 aft at the bottom, ψ = 90° to the right for a
 //                                           counter-clockwise rotor)
 //   flow_slice.gp -> flow_slice.png         if the CFD wrote <cycle folder>/flow_slice.dat
-//                                           (gnuplot grid blocks "x_m z_m value"), the slice of
-//                                           the last cycle
+//                                           (adapters/flow_slice.hpp: grid blocks "a_m z_m
+//                                           speed_m_s w_m_s" in a plane through the rotor axis;
+//                                           the LBM memory adapter writes it), the velocity
+//                                           magnitude and vertical velocity of the last cycle
 // gnuplot is run through Boost.Process from an argv list (no shell), in the plots folder, with
 // its output in gnuplot.log and a time limit.
 

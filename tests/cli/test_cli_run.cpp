@@ -1,9 +1,10 @@
 // `rotorcouple run` (DESIGN.md §5): the JSON contract ("converged", "cycles", "history" on top
 // of the trim fields), exit 1 when the cycle limit ends the run, exit 2 for bad input, and a
-// resume that continues the stored cycles.
+// resume that continues the stored cycles; --output moves everything the run writes.
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <boost/process/search_path.hpp>
 #include <filesystem>
 #include <nlohmann/json.hpp>
 #include <sstream>
@@ -99,6 +100,31 @@ TEST(CliRun, BadInputExitsTwo) {
   r = run_cli({"run", tiny_case(dir).string(), "--resume", "--output", (dir / "empty").string()});
   EXPECT_EQ(r.status, rotorcouple::cli::exit_bad_input) << r.err;
   EXPECT_NE(r.err.find("restart"), std::string::npos) << r.err;
+  fs::remove_all(dir);
+}
+
+TEST(CliRun, OutputMovesTheFileAdaptersExchangeFolder) {
+  if (boost::process::search_path("python3").empty()) GTEST_SKIP() << "python3 is not on PATH";
+  const fs::path dir = scratch("exchange");
+  auto j = nlohmann::json::parse(rotorcouple::airloads::read_text_file(
+      source_dir / "examples/external-cfd/coupled-hover.json"));
+  j["rotors"][0]["airfoils"]["naca0012"] = (source_dir / "examples/data/naca0012.c81").string();
+  j["comprehensive"]["azimuth_steps"] = 24;
+  j["comprehensive"]["radial_elements"] = 12;
+  j["cfd"]["file"]["argv"] = {
+      "python3", (source_dir / "examples/external-cfd/momentum_cfd.py").string(), "{request}"};
+  j["coupling"]["max_cycles"] = 1;
+  j["output"] = {{"dir", (dir / "case-default").string()}};
+  const fs::path case_path = dir / "case.json";
+  rotorcouple::airloads::write_text_file_atomically(case_path, j.dump(2));
+  const fs::path out = dir / "elsewhere";
+  const CliRun r = run_cli({"run", case_path.string(), "--output", out.string(), "--json"});
+  EXPECT_EQ(r.status, rotorcouple::cli::exit_not_converged) << r.err;  // one cycle: the limit
+  // The exchange folder (default <output dir>/cfd-exchange) follows --output; nothing is
+  // written to the case's own output directory.
+  EXPECT_TRUE(fs::exists(out / "cfd-exchange" / "cycle-0000" / "result.json"));
+  EXPECT_TRUE(fs::exists(out / "history.json"));
+  EXPECT_FALSE(fs::exists(dir / "case-default"));
   fs::remove_all(dir);
 }
 

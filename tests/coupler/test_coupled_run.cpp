@@ -305,6 +305,13 @@ TEST(CoupledRun, ConvergesToTheMomentumTheoryFixedPoint) {
   // elements): a discretisation property, 0.6 % on this coarse 16-station grid.
   EXPECT_NEAR(r.history.back().rotors[0].cfd_CT, 0.00459, 0.00459 * 0.01);
   EXPECT_NEAR(r.rotors.at(0).at("CT").get<double>(), 0.00459, 1e-9);
+  // Like with like (coupler/history.hpp): c_total and c_CFD integrated by one rule on the
+  // exchange grid agree as closely as the maps do. The relative airload residual is below 1e-6
+  // here; 1e-5 of CT leaves room for its weighting (the CT integral weights the tip more).
+  const coupler::RotorCycleRecord& last = r.history.back().rotors[0];
+  EXPECT_NEAR(last.exchange_total_CT, last.exchange_cfd_CT, 1e-5 * last.exchange_cfd_CT);
+  EXPECT_GT(std::abs(last.exchange_total_CT - last.CT), 1e-3 * last.CT)
+      << "the model's own integral should differ by its quadrature, else the test shows nothing";
   // Everything of the last cycle is on disk.
   for (const char* f :
        {"history.csv", "history.json", "maps/main_c_cfd.csv", "maps/main_c_total.csv",
