@@ -87,6 +87,15 @@ class CfdAdapter {
   // Loads what save_state wrote (a resumed run); throws InputError naming the file if it is
   // missing or does not fit this adapter's configuration.
   virtual void restore_state(const std::filesystem::path& dir) = 0;
+  // Writes the current flow field for ParaView into directory `dir` and returns the file's path
+  // (the built-in solvers: flow.vti from the LBM, flow.vtr from the FV), or nothing when this
+  // process holds no field: an external code writes its own output, and a run resumed after its
+  // last cycle has not run the CFD. The coupler calls it after the last cycle if the case asks for
+  // VTK (/output/write_vtk).
+  virtual std::optional<std::filesystem::path> write_flow_field(
+      const std::filesystem::path& /*dir*/) const {
+    return std::nullopt;
+  }
 };
 
 // Throws airloads::AirloadsInputError naming `source` unless every rotor state is valid

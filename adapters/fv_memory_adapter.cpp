@@ -210,6 +210,14 @@ void FvMemoryAdapter::write_vtk(const std::filesystem::path& path) const {
   flow_->write_vtr(path);
 }
 
+std::optional<std::filesystem::path> FvMemoryAdapter::write_flow_field(
+    const std::filesystem::path& dir) const {
+  if (!flow_) return std::nullopt;
+  const std::filesystem::path file = dir / "flow.vtr";
+  write_vtk(file);
+  return file;
+}
+
 std::string FvMemoryAdapter::describe() const {
   if (!flow_) return "";
   std::ostringstream out;

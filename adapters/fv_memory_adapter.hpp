@@ -46,6 +46,9 @@ class FvMemoryAdapter final : public CfdAdapter {
   const FvAdapterSettings& settings() const { return settings_; }
   const fv::ActuatorDiskFlow* flow() const { return flow_.get(); }
   // VTK rectilinear grid (.vtr) of the current field; CfdError before the first run.
+  // dir/flow.vtr (write_vtk) after a run; nothing before the first run.
+  std::optional<std::filesystem::path> write_flow_field(
+      const std::filesystem::path& dir) const override;
   void write_vtk(const std::filesystem::path& path) const;
   // Grid, viscosity and boundary faces of the flow; empty before the first run.
   std::string describe() const;

@@ -322,6 +322,14 @@ void LbmMemoryAdapter::write_vtk(const std::filesystem::path& path) const {
   flow_->write_vti(path);
 }
 
+std::optional<std::filesystem::path> LbmMemoryAdapter::write_flow_field(
+    const std::filesystem::path& dir) const {
+  if (!flow_) return std::nullopt;
+  const std::filesystem::path file = dir / "flow.vti";
+  write_vtk(file);
+  return file;
+}
+
 std::string LbmMemoryAdapter::describe() const {
   if (!flow_) return "";
   std::string text = flow_->units().describe();

@@ -66,6 +66,9 @@ class LbmMemoryAdapter final : public CfdAdapter {
   const lbm::ActuatorDiskFlow* flow() const { return flow_.get(); }
   // Velocity, pressure and vorticity of the current field as VTK image data (.vti), written
   // atomically; CfdError before the first run.
+  // dir/flow.vti (write_vtk) after a run; nothing before the first run.
+  std::optional<std::filesystem::path> write_flow_field(
+      const std::filesystem::path& dir) const override;
   void write_vtk(const std::filesystem::path& path) const;
   // Units (Delta x, Delta t, tau, Reynolds and Mach numbers) and boundary faces of the flow, with
   // its warnings; empty before the first run.

@@ -231,6 +231,7 @@ int run_run(const Arguments& args, std::ostream& out, std::ostream& err) {
   j["plots"] = nlohmann::json::array();
   for (const auto& p : r.plot_images)
     j["plots"].push_back(p.string());
+  if (r.flow_field_file) j["flow_field_vtk"] = r.flow_field_file->string();
 
   if (args.flag("json")) {
     out << j.dump(2) << "\n";
@@ -264,6 +265,7 @@ int run_run(const Arguments& args, std::ostream& out, std::ostream& err) {
         << format("%.1f", cycle_s / n) << " s: CFD " << format("%.1f", cfd_s / n)
         << " s, coupler overhead " << format("%.3f", overhead_s / n) << " s)\n"
         << "output: " << options.output_dir.string() << "\n";
+    if (r.flow_field_file) out << "flow field (ParaView): " << r.flow_field_file->string() << "\n";
   }
   if (!r.converged) err << "rotorcouple run: not converged: " << r.stop_reason << "\n";
   return r.converged ? exit_success : exit_not_converged;

@@ -987,7 +987,8 @@ OutputSettings read_output(std::optional<JsonObjectReader> in, const std::string
                                 "output directory, relative to the case file; default "
                                 "output/NAME (NAME: the case name)"))
     s.dir = *dir;
-  s.write_vtk = in->optional_bool("write_vtk", false, "write the CFD fields as VTK files");
+  s.write_vtk =
+      in->optional_bool("write_vtk", false, "write the last CFD flow field as VTK (flow.vti/.vtr)");
   in->finish();
   return s;
 }

@@ -446,6 +446,7 @@ CoupledRunResult run_coupled(const Case& c, adapters::CfdAdapter& cfd,
     final_result.plot_images = plots.images;
     if (!plots.note.empty()) note(observer, plots.note);
   }
+  if (c.output.write_vtk) final_result.flow_field_file = cfd.write_flow_field(out);
   final_result.wall_time_s = seconds_since(start);
   return final_result;
 }

@@ -76,6 +76,8 @@ struct CoupledRunResult {
   int resumed_at_cycle = 0;
   double wall_time_s = 0.0;  // of this invocation
   std::vector<std::filesystem::path> plot_images;
+  // The CFD's last flow field for ParaView (/output/write_vtk; built-in solvers only).
+  std::optional<std::filesystem::path> flow_field_file;
 };
 
 // Runs (or with options.resume continues) the coupled run of the case with `cfd`. Throws

@@ -56,7 +56,8 @@ double relative_difference(double value, double reference) {
 TEST(HoverLbmRegression, HistoryMatchesTheStoredReference) {
   const Reference ref = load_reference(regression_dir / "caradonna-tung-lbm8.history.json");
   const fs::path case_file = regression_dir / "caradonna-tung-lbm8.json";
-  const coupler::Case c = coupler::load_case(case_file);
+  coupler::Case c = coupler::load_case(case_file);
+  c.output.write_vtk = true;  // the last field for ParaView; output only, the history is the same
   const std::unique_ptr<adapters::CfdAdapter> cfd = coupler::make_cfd_adapter(c);
   coupler::CoupledRunOptions options;
   options.output_dir =
@@ -64,6 +65,10 @@ TEST(HoverLbmRegression, HistoryMatchesTheStoredReference) {
   options.write_plots = false;
   options.run_gnuplot = false;
   const coupler::CoupledRunResult r = coupler::run_coupled(c, *cfd, options);
+
+  ASSERT_TRUE(r.flow_field_file.has_value()) << "/output/write_vtk asks for the LBM field";
+  EXPECT_EQ(r.flow_field_file->filename(), "flow.vti");
+  EXPECT_NE(airloads::read_text_file(*r.flow_field_file).find("<ImageData"), std::string::npos);
 
   ASSERT_TRUE(ref.converged) << "the stored reference must be a converged run";
   EXPECT_TRUE(r.converged) << r.stop_reason;
