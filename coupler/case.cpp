@@ -120,6 +120,11 @@ constexpr std::array<EnumName<PressureVelocityCoupling>, 2> pressure_velocity_co
     {"simple", PressureVelocityCoupling::simple},
     {"projection", PressureVelocityCoupling::projection},
 }};
+constexpr std::array<EnumName<FvConvection>, 3> fv_convections{{
+    {"tvd", FvConvection::tvd},
+    {"upwind", FvConvection::upwind},
+    {"central", FvConvection::central},
+}};
 constexpr std::array<EnumName<CouplingMode>, 2> coupling_modes{{
     {"delta-airloads", CouplingMode::delta_airloads},
     {"inflow", CouplingMode::inflow},
@@ -876,6 +881,16 @@ FvSettings read_fv(JsonObjectReader in) {
                        names(pressure_velocity_couplings), "pressure-velocity coupling");
   s.kernel_width_cells = in.optional_number("kernel_width_cells", 1.5, Range::closed(0.5, 4.0),
                                             "cells", "Gaussian width of the disk force layer");
+  s.reynolds_number =
+      in.optional_number("reynolds_number", 100.0, Range::open_closed(0.0, 1e6), "-",
+                         "effective Reynolds number V_ref R / nu of the laminar solve");
+  s.convection = in.optional_enum("convection", FvConvection::tvd, names(fv_convections),
+                                  "convection scheme: TVD (van Leer), first-order upwind, central");
+  s.smagorinsky_constant =
+      in.optional_number("smagorinsky_constant", 0.0, Range::closed(0.0, 0.5), "-",
+                         "Smagorinsky constant of the eddy-viscosity option (0: laminar)");
+  s.boundaries = in.optional_enum("boundaries", LbmBoundaries::free_air, names(lbm_boundaries),
+                                  "box faces: free air, or wind-tunnel walls parallel to the wind");
   in.finish();
   return s;
 }
@@ -1161,6 +1176,9 @@ std::string_view to_string(CfdLoadMode v) {
 }
 std::string_view to_string(PressureVelocityCoupling v) {
   return name_in(pressure_velocity_couplings, v);
+}
+std::string_view to_string(FvConvection v) {
+  return name_in(fv_convections, v);
 }
 std::string_view to_string(CouplingMode v) {
   return name_in(coupling_modes, v);

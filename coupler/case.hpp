@@ -247,6 +247,8 @@ double default_trim_tolerance(TrimQuantity q);
 enum class CfdSolver { none, lbm, fv, file };
 enum class Precision { double_precision, single_precision };
 enum class PressureVelocityCoupling { simple, projection };
+// Convection discretisation of the finite-volume solver (docs/fv.md).
+enum class FvConvection { tvd, upwind, central };
 
 // Faces of the lattice box (solvers/lbm/actuator_disk_flow.hpp): free air (velocity inlets where
 // the wind comes in, sponge outflows elsewhere) or a wind tunnel whose faces parallel to the main
@@ -281,6 +283,12 @@ struct FvSettings {
   long long max_iterations = 5000;
   PressureVelocityCoupling pressure_velocity = PressureVelocityCoupling::simple;
   double kernel_width_cells = 1.5;
+  // Effective Reynolds number V_ref R / nu of the laminar solve (docs/fv.md: above about 300 the
+  // laminar wake has no steady state on these grids; a turbulent jet's eddy viscosity is Re ~ 25).
+  double reynolds_number = 100.0;
+  FvConvection convection = FvConvection::tvd;
+  double smagorinsky_constant = 0.0;                   // 0: laminar
+  LbmBoundaries boundaries = LbmBoundaries::free_air;  // the same box-face choices as the LBM
 };
 
 struct FileAdapterSettings {
@@ -388,6 +396,7 @@ std::string_view to_string(Precision);
 std::string_view to_string(LbmBoundaries);
 std::string_view to_string(CfdLoadMode);
 std::string_view to_string(PressureVelocityCoupling);
+std::string_view to_string(FvConvection);
 std::string_view to_string(CouplingMode);
 std::string_view to_string(AccelerationMethod);
 

@@ -166,6 +166,30 @@ adapters::FvAdapterSettings fv_adapter_settings(const Case& c, fv::DiskLoadMode 
   f.steady_tolerance = s.steady_tolerance;
   f.max_iterations = s.max_iterations;
   f.kernel_width_cells = s.kernel_width_cells;
+  f.reynolds_number = s.reynolds_number;
+  f.smagorinsky_constant = s.smagorinsky_constant;
+  switch (s.convection) {
+    case FvConvection::tvd:
+      f.convection = fv::ConvectionScheme::tvd;
+      break;
+    case FvConvection::upwind:
+      f.convection = fv::ConvectionScheme::upwind;
+      break;
+    case FvConvection::central:
+      f.convection = fv::ConvectionScheme::central;
+      break;
+  }
+  switch (s.boundaries) {
+    case LbmBoundaries::free_air:
+      f.boundaries = fv::DomainBoundaries::free_air;
+      break;
+    case LbmBoundaries::wind_tunnel_no_slip:
+      f.boundaries = fv::DomainBoundaries::wind_tunnel_no_slip;
+      break;
+    case LbmBoundaries::wind_tunnel_free_slip:
+      f.boundaries = fv::DomainBoundaries::wind_tunnel_free_slip;
+      break;
+  }
   return out;
 }
 

@@ -183,6 +183,24 @@ TEST(CfdSetup, LbmAdapterSettingsCarryEveryCaseKey) {
   EXPECT_EQ(c.cfd.load.mode, CfdLoadMode::uniform);
 }
 
+TEST(CfdSetup, FvAdapterSettingsCarryTheSolverKeys) {
+  const Case c = parse(case_text("cosine", R"({"solver": "fv", "fv": {"reynolds_number": 250,
+      "convection": "upwind", "smagorinsky_constant": 0.17,
+      "boundaries": "wind-tunnel-no-slip", "kernel_width_cells": 1.25}})"));
+  const fv::DiskFlowSettings f = fv_adapter_settings(c, fv::DiskLoadMode::uniform_thrust).flow;
+  EXPECT_EQ(f.reynolds_number, 250.0);
+  EXPECT_EQ(f.convection, fv::ConvectionScheme::upwind);
+  EXPECT_EQ(f.smagorinsky_constant, 0.17);
+  EXPECT_EQ(f.boundaries, fv::DomainBoundaries::wind_tunnel_no_slip);
+  EXPECT_EQ(f.kernel_width_cells, 1.25);
+  try {
+    parse(case_text("cosine", R"({"solver": "fv", "fv": {"convection": "quick"}})"));
+    FAIL() << "an unknown convection scheme was accepted";
+  } catch (const CaseError& e) {
+    EXPECT_EQ(e.location(), "/cfd/fv/convection");
+  }
+}
+
 TEST(CfdSetup, CfdLoadBlockIsValidated) {
   const std::string lbm = R"({"solver": "lbm", "load": )";
   EXPECT_EQ(parse(case_text("cosine", R"({"solver": "lbm"})")).cfd.load.mode,
