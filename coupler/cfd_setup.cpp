@@ -106,6 +106,22 @@ airloads::RotorDiskState rotor_disk_state(const Case& c, std::size_t rotor,
   return state;
 }
 
+namespace {
+// The case's box-face choice in a solver's own enum: the LBM and the FV name the same three.
+template <class DomainBoundaries>
+DomainBoundaries solver_boundaries(LbmBoundaries boundaries) {
+  switch (boundaries) {
+    case LbmBoundaries::wind_tunnel_no_slip:
+      return DomainBoundaries::wind_tunnel_no_slip;
+    case LbmBoundaries::wind_tunnel_free_slip:
+      return DomainBoundaries::wind_tunnel_free_slip;
+    case LbmBoundaries::free_air:
+      break;
+  }
+  return DomainBoundaries::free_air;
+}
+}  // namespace
+
 adapters::LbmAdapterSettings lbm_adapter_settings(const Case& c, lbm::DiskLoadMode mode) {
   const LbmSettings s = c.cfd.lbm.value_or(LbmSettings{});
   adapters::LbmAdapterSettings out;
@@ -113,17 +129,7 @@ adapters::LbmAdapterSettings lbm_adapter_settings(const Case& c, lbm::DiskLoadMo
   lbm::DiskFlowSettings& f = out.flow;
   f.cells_per_radius = s.cells_per_radius;
   f.domain_R = s.domain_R;
-  switch (s.boundaries) {
-    case LbmBoundaries::free_air:
-      f.boundaries = lbm::DomainBoundaries::free_air;
-      break;
-    case LbmBoundaries::wind_tunnel_no_slip:
-      f.boundaries = lbm::DomainBoundaries::wind_tunnel_no_slip;
-      break;
-    case LbmBoundaries::wind_tunnel_free_slip:
-      f.boundaries = lbm::DomainBoundaries::wind_tunnel_free_slip;
-      break;
-  }
+  f.boundaries = solver_boundaries<lbm::DomainBoundaries>(s.boundaries);
   f.max_lattice_velocity = s.max_lattice_velocity;
   f.relaxation_time = s.relaxation_time;
   f.smagorinsky_constant = s.smagorinsky_constant;
@@ -179,17 +185,7 @@ adapters::FvAdapterSettings fv_adapter_settings(const Case& c, fv::DiskLoadMode 
       f.convection = fv::ConvectionScheme::central;
       break;
   }
-  switch (s.boundaries) {
-    case LbmBoundaries::free_air:
-      f.boundaries = fv::DomainBoundaries::free_air;
-      break;
-    case LbmBoundaries::wind_tunnel_no_slip:
-      f.boundaries = fv::DomainBoundaries::wind_tunnel_no_slip;
-      break;
-    case LbmBoundaries::wind_tunnel_free_slip:
-      f.boundaries = fv::DomainBoundaries::wind_tunnel_free_slip;
-      break;
-  }
+  f.boundaries = solver_boundaries<fv::DomainBoundaries>(s.boundaries);
   return out;
 }
 

@@ -15,6 +15,7 @@
 #include "airloads/rotor_loads.hpp"
 #include "airloads/text_file.hpp"
 #include "exchange_test_support.hpp"
+#include "tests/common/python_interpreter.hpp"
 
 namespace rotorcouple::adapters {
 namespace {
@@ -22,23 +23,7 @@ namespace fs = std::filesystem;
 using test::scratch_folder;
 using test::test_request;
 
-// The Python 3 interpreter itself (sys.executable), found once through PATH: a version-manager
-// shim on PATH (pyenv) costs about a second per start, the interpreter a tenth of that, which
-// keeps this suite fast. Empty if python3 is not on PATH.
-const std::string& python3() {
-  static const std::string interpreter = [] {
-    const boost::filesystem::path shim = boost::process::search_path("python3");
-    if (shim.empty()) return std::string();
-    boost::process::ipstream out;
-    boost::process::child child(shim, "-c", "import sys; print(sys.executable)",
-                                boost::process::std_out > out);
-    std::string line;
-    std::getline(out, line);
-    child.wait();
-    return child.exit_code() == 0 && !line.empty() ? line : shim.string();
-  }();
-  return interpreter;
-}
+using rotorcouple::test::python3;
 
 #define REQUIRE_PYTHON3() \
   if (python3().empty()) GTEST_SKIP() << "python3 is not on PATH; the test programs need it"

@@ -25,6 +25,7 @@
 #include <thread>
 
 #include "airloads/text_file.hpp"
+#include "tests/common/python_interpreter.hpp"
 
 namespace {
 namespace fs = std::filesystem;
@@ -37,17 +38,7 @@ fs::path rotorcouple_program() {
   return fs::read_symlink("/proc/self/exe").parent_path().parent_path() / "rotorcouple";
 }
 
-// The interpreter itself rather than a version-manager shim on PATH (tests/adapters).
-std::string python3() {
-  const boost::filesystem::path shim = bp::search_path("python3");
-  if (shim.empty()) return {};
-  bp::ipstream out;
-  bp::child child(shim, "-c", "import sys; print(sys.executable)", bp::std_out > out);
-  std::string line;
-  std::getline(out, line);
-  child.wait();
-  return child.exit_code() == 0 && !line.empty() ? line : shim.string();
-}
+using rotorcouple::test::python3;
 
 fs::path scratch(const std::string& name) {
   const fs::path p =

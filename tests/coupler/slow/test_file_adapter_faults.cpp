@@ -17,6 +17,7 @@
 #include "coupler/case.hpp"
 #include "coupler/coupled_run.hpp"
 #include "coupler/restart_state.hpp"
+#include "tests/common/python_interpreter.hpp"
 
 namespace {
 namespace fs = std::filesystem;
@@ -29,20 +30,7 @@ const fs::path template_program = source_dir / "examples/external-cfd/momentum_c
 const fs::path faulty_program = source_dir / "tests/coupler/slow/faulty_momentum_cfd.py";
 constexpr int fail_cycle = 2;
 
-// The interpreter itself rather than a version-manager shim on PATH (tests/adapters).
-const std::string& python3() {
-  static const std::string interpreter = [] {
-    const boost::filesystem::path shim = bp::search_path("python3");
-    if (shim.empty()) return std::string();
-    bp::ipstream out;
-    bp::child child(shim, "-c", "import sys; print(sys.executable)", bp::std_out > out);
-    std::string line;
-    std::getline(out, line);
-    child.wait();
-    return child.exit_code() == 0 && !line.empty() ? line : shim.string();
-  }();
-  return interpreter;
-}
+using rotorcouple::test::python3;
 
 std::string case_text() {
   auto j = nlohmann::json::parse(
