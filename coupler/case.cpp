@@ -117,9 +117,8 @@ constexpr std::array<EnumName<CfdLoadMode>, 3> cfd_load_modes{{
     {"trim-airloads", CfdLoadMode::trim_airloads},
     {"uniform", CfdLoadMode::uniform},
 }};
-constexpr std::array<EnumName<PressureVelocityCoupling>, 2> pressure_velocity_couplings{{
+constexpr std::array<EnumName<PressureVelocityCoupling>, 1> pressure_velocity_couplings{{
     {"simple", PressureVelocityCoupling::simple},
-    {"projection", PressureVelocityCoupling::projection},
 }};
 constexpr std::array<EnumName<FvConvection>, 3> fv_convections{{
     {"tvd", FvConvection::tvd},

@@ -246,7 +246,9 @@ double default_trim_tolerance(TrimQuantity q);
 
 enum class CfdSolver { none, lbm, fv, file };
 enum class Precision { double_precision, single_precision };
-enum class PressureVelocityCoupling { simple, projection };
+// Pressure–velocity coupling of the finite-volume solver: SIMPLEC with Rhie–Chow interpolation
+// (docs/fv.md). One value today; the key names the scheme so that a case states it.
+enum class PressureVelocityCoupling { simple };
 // Convection discretisation of the finite-volume solver (docs/fv.md).
 enum class FvConvection { tvd, upwind, central };
 

@@ -150,10 +150,6 @@ adapters::LbmAdapterSettings lbm_adapter_settings(const Case& c, lbm::DiskLoadMo
 
 adapters::FvAdapterSettings fv_adapter_settings(const Case& c, fv::DiskLoadMode mode) {
   const FvSettings s = c.cfd.fv.value_or(FvSettings{});
-  if (s.pressure_velocity != PressureVelocityCoupling::simple)
-    throw CaseError(c.file.string(), "/cfd/fv/pressure_velocity", "\"projection\"",
-                    "\"simple\": the finite-volume solver couples pressure and velocity by "
-                    "SIMPLEC (docs/fv.md)");
   adapters::FvAdapterSettings out;
   out.load_mode = mode;
   fv::DiskFlowSettings& f = out.flow;

@@ -192,7 +192,7 @@ TEST(CaseLoading, FullCaseReadsEveryOption) {
   EXPECT_EQ(c.cfd.file->argv, (std::vector<std::string>{"python3", "my_cfd.py", "--steady"}));
   EXPECT_EQ(c.cfd.file->exchange_dir, data_dir / "cases/exchange");
   EXPECT_EQ(c.cfd.lbm->precision, Precision::single_precision);
-  EXPECT_EQ(c.cfd.fv->pressure_velocity, PressureVelocityCoupling::projection);
+  EXPECT_EQ(c.cfd.fv->pressure_velocity, PressureVelocityCoupling::simple);
   EXPECT_EQ(c.coupling.acceleration.reused_cycles, 2);
   EXPECT_DOUBLE_EQ(c.coupling.acceleration.filter_limit, 1e-3);
   EXPECT_DOUBLE_EQ(c.coupling.controls_tolerance_rad, 0.02 * rad_per_deg);
