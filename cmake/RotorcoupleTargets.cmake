@@ -46,5 +46,14 @@ function(rotorcouple_test name)
   target_compile_definitions(${name} PRIVATE
     ROTORCOUPLE_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     ROTORCOUPLE_TEST_DATA_DIR="${PROJECT_SOURCE_DIR}/tests/data")
-  gtest_discover_tests(${name} PROPERTIES LABELS ${ARG_LABEL} DISCOVERY_TIMEOUT 60)
+  # ctest -j starts the tests of highest COST first. A fresh clone (CI) has no recorded test
+  # times, so without a hint the long physics runs could start last and leave one core idle
+  # while the other finishes them.
+  set(cost 1)
+  if(ARG_LABEL STREQUAL "slow" OR ARG_LABEL STREQUAL "validation")
+    set(cost 1000)
+  elseif(ARG_LABEL STREQUAL "regression")
+    set(cost 100)
+  endif()
+  gtest_discover_tests(${name} PROPERTIES LABELS ${ARG_LABEL} COST ${cost} DISCOVERY_TIMEOUT 60)
 endfunction()
