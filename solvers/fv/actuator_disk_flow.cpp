@@ -220,7 +220,8 @@ ActuatorDiskFlow::ActuatorDiskFlow(const DiskFlowSettings& settings,
   fs.momentum_sweeps = settings_.momentum_sweeps;
   fs.pressure_tolerance = settings_.pressure_tolerance;
   fs.divergence_speed_m_s = 50.0 * reference_velocity_m_s_;
-  solver_ = std::make_unique<FlowSolver>(std::move(grid), fs, boundaries);
+  SolidMask solid = solid_mask(grid, settings_.bodies, "DiskFlowSettings::bodies");
+  solver_ = std::make_unique<FlowSolver>(std::move(grid), fs, boundaries, std::move(solid));
   solver_->initialise(settings_.boundaries == DomainBoundaries::free_air || main_axis != 2 ? wind
                                                                                            : wind);
   rotor_nodes_.resize(rotors.size());
@@ -325,7 +326,7 @@ DiskFlowRun ActuatorDiskFlow::run(const std::vector<airloads::RotorDiskState>& r
                                       solver_->node_coordinate(c, 2, k)};
               const airloads::HubFrame::DiskCoordinates d = frame.disk_coordinates(x);
               const double w = spreading.weight(d);
-              if (w <= 0.0) continue;
+              if (w <= 0.0 || solver_->on_blocked_face(c, i, j, k)) continue;
               RotorNodes::Node node;
               node.component = c;
               node.index = {i, j, k};

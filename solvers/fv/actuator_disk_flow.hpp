@@ -26,6 +26,7 @@
 #include "airloads/rotor_disk.hpp"
 #include "airloads/rotor_geometry.hpp"
 #include "solvers/fv/flow_solver.hpp"
+#include "solvers/fv/solid_body.hpp"
 
 namespace rotorcouple::fv {
 
@@ -88,6 +89,11 @@ struct DiskFlowSettings {
   // the whole box (docs/fv.md "Forward flight"). 0: no band.
   int disk_band_cells_per_radius = 0;
   double disk_band_half_width_R = 0.2;
+  // Solid bodies (a hub sphere, a fuselage box), case frame, metres: the cells whose centres
+  // they contain are blocked (solid_body.hpp), with no-slip walls on their faces. Force nodes of
+  // a disk that fall on blocked faces are dropped and the rest renormalised, so the applied
+  // thrust stays the integrated load. Each body must contain at least one cell centre.
+  std::vector<SolidBody> bodies;
   // Steady when (a) the largest scaled flow residual is below steady_tolerance and (b) the
   // inflow maps changed by less than disk_steady_tolerance (max |d lambda| / max |lambda|) over
   // the last steady_window iterations (and, in blade-element mode, the loads as well): the disk

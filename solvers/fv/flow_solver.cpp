@@ -138,6 +138,47 @@ bool FlowSolver::is_solid(int i, int j, int k) const {
   return solid_[cell_index(i, j, k)] != 0;
 }
 
+bool FlowSolver::on_blocked_face(int component, int i, int j, int k) const {
+  std::array<int, 3> low{i, j, k};
+  low[static_cast<std::size_t>(component)] -= 1;
+  return is_solid(i, j, k) || is_solid(low[0], low[1], low[2]);
+}
+
+std::uint8_t FlowSolver::solid_wall_links(int c, const std::array<int, 3>& idx) const {
+  // The transverse neighbour's control volume spans the cells at c-index idx[c] - 1 and idx[c]
+  // (one of them outside the box at a boundary node); the face between the two control volumes
+  // is a body surface when every one of those cells inside the box is blocked.
+  std::uint8_t links = 0;
+  for (int a = 0; a < 3; ++a) {
+    if (a == c) {
+      continue;
+    }
+    for (int high = 0; high < 2; ++high) {
+      std::array<int, 3> nb = idx;
+      nb[static_cast<std::size_t>(a)] += high != 0 ? 1 : -1;
+      if (nb[static_cast<std::size_t>(a)] < 0 || nb[static_cast<std::size_t>(a)] >= grid_.n(a)) {
+        continue;
+      }
+      int inside = 0;
+      int blocked = 0;
+      for (int side = -1; side <= 0; ++side) {
+        std::array<int, 3> cell = nb;
+        cell[static_cast<std::size_t>(c)] += side;
+        if (cell[static_cast<std::size_t>(c)] < 0 ||
+            cell[static_cast<std::size_t>(c)] >= grid_.n(c)) {
+          continue;
+        }
+        ++inside;
+        blocked += is_solid(cell[0], cell[1], cell[2]) ? 1 : 0;
+      }
+      if (inside > 0 && blocked == inside) {
+        links = static_cast<std::uint8_t>(links | (1U << (2 * a + high)));
+      }
+    }
+  }
+  return links;
+}
+
 void FlowSolver::setup_nodes() {
   for (int c = 0; c < 4; ++c) {
     for (int a = 0; a < 3; ++a) {
@@ -226,6 +267,7 @@ void FlowSolver::setup_nodes() {
     u_[cs].assign(size, 0.0);
     force_[cs].assign(size, 0.0);
     solved_[cs].assign(size, 0);
+    wall_links_[cs].assign(solid_.empty() ? 0 : size, 0);
     fixed_value_[cs].assign(size, 0.0);
     a_p_[cs].assign(size, 1.0);
     for (auto& a : a_nb_[cs]) {
@@ -260,6 +302,9 @@ void FlowSolver::setup_nodes() {
           const std::size_t id = index(c, i, j, k);
           solved_[cs][id] = solved ? 1 : 0;
           fixed_value_[cs][id] = value;
+          if (!solid_.empty() && solved) {
+            wall_links_[cs][id] = solid_wall_links(c, idx);
+          }
         }
       }
     }
@@ -498,6 +543,7 @@ double FlowSolver::assemble_momentum(int c) {
   const auto& width = width_[cs];
   const Axis& axis_c = grid_.axes[cs];
   std::vector<double>& phi = u_[cs];
+  const bool has_walls = !wall_links_[cs].empty();
   double residual_sum = 0.0;
 
   // Viscosity at a node of component c: molecular plus the mean eddy viscosity of the cells it
@@ -595,7 +641,11 @@ double FlowSolver::assemble_momentum(int c) {
             double phi_high = 0.0;
             bool high_order = false;
             const auto link_index = static_cast<std::size_t>(std::min(idx[as], nb) + 1);
-            if (real_neighbour || dirichlet_ghost) {
+            if (has_walls && (wall_links_[cs][id] >> link) & 1U) {
+              // No-slip face of a blocked body, half a cell away: one-sided wall flux
+              // nu A u_P / (w/2), the same as at a no-slip box face (the neighbour holds 0).
+              diffusion = nu_p * area * 2.0 / w[as];
+            } else if (real_neighbour || dirichlet_ghost) {
               std::array<int, 3> nb_idx = idx;
               nb_idx[as] = nb;
               const double nu_f = real_neighbour ? 0.5 * (nu_p + node_viscosity(nb_idx)) : nu_p;

@@ -151,6 +151,8 @@ class FlowSolver {
   Eigen::Vector3d cell_velocity(int i, int j, int k) const;
   Eigen::Vector3d velocity_at(const Eigen::Vector3d& point_m) const;
   bool is_solid(int i, int j, int k) const;
+  // Node (i, j, k) of component c lies on a face of a blocked cell (its velocity is held at 0).
+  bool on_blocked_face(int component, int i, int j, int k) const;
 
   // Restart support: the raw state (velocity components and pressure, with ghost layers) and the
   // iteration count. set_state throws FvInputError if the sizes do not fit this grid.
@@ -174,6 +176,7 @@ class FlowSolver {
            static_cast<std::size_t>(i);
   }
   void setup_nodes();
+  std::uint8_t solid_wall_links(int component, const std::array<int, 3>& node) const;
   void apply_fixed_values();
   void update_ghosts();
   void update_boundary_pressure();
@@ -205,6 +208,10 @@ class FlowSolver {
   std::array<std::vector<double>, 3> u_;      // velocity components (padded)
   std::array<std::vector<double>, 3> force_;  // body force per volume (padded)
   std::array<std::vector<std::uint8_t>, 3> solved_;
+  // Per solved node of component c, bit `link` (2 a + high, a != c) set where the neighbour
+  // across that transverse face lies wholly in blocked cells: the face is a no-slip wall of a
+  // body, half a cell from the node (empty without blocked cells).
+  std::array<std::vector<std::uint8_t>, 3> wall_links_;
   std::array<std::vector<double>, 3> fixed_value_;
   std::vector<double> p_;     // kinematic pressure (padded cells; ghosts hold boundary values)
   std::vector<double> nu_t_;  // eddy viscosity per cell (unpadded), empty when laminar
