@@ -16,14 +16,6 @@ namespace {
 constexpr double full_turn_deg = 360.0;
 constexpr std::size_t max_bins = 8192;
 
-// x mod 360 in [0, 360), exactly as airloads/airfoil_table.cpp wraps it.
-double wrap_turn(double x) {
-  double r = std::fmod(x, full_turn_deg);
-  if (r < 0.0) r += full_turn_deg;
-  if (r >= full_turn_deg) r -= full_turn_deg;
-  return r;
-}
-
 // Bracket [i0, i1] and weight t of i1 for alpha (deg) on nodes that wrap periodically over a
 // full turn, exactly as airloads/airfoil_table.cpp: outside [first, last] alpha is moved by whole
 // turns into [first, first + 360); beyond `last` the segment from `last` to `first` + 360 closes
@@ -38,7 +30,7 @@ Bracket alpha_bracket(const NodeGrid& grid, double alpha_deg) {
   const double first = nodes.front();
   const double last = nodes.back();
   double a = alpha_deg;
-  if (a < first || a > last) a = first + wrap_turn(a - first);
+  if (a < first || a > last) a = first + wrap_full_turn_deg(a - first);
   if (a <= last) {
     const std::size_t i = grid.lower(a);
     return {i, i + 1, (a - nodes[i]) * grid.inverse_width(i)};
@@ -68,41 +60,65 @@ std::vector<double> sorted_union(std::initializer_list<const std::vector<double>
 
 NodeGrid::NodeGrid(std::vector<double> nodes) : nodes_(std::move(nodes)) {
   if (nodes_.size() < 2) return;
+  const std::size_t n = nodes_.size();
+  inverse_width_.resize(n - 1);
+  for (std::size_t k = 0; k + 1 < n; ++k)
+    inverse_width_[k] = 1.0 / (nodes_[k + 1] - nodes_[k]);
+  origin_ = nodes_.front();
+  const double span = nodes_.back() - origin_;
+  // Equally spaced (to 1e-9 of the step): the cell is the bin.
+  const double step = span / static_cast<double>(n - 1);
+  uniform_ = true;
+  for (std::size_t k = 0; k < n && uniform_; ++k)
+    uniform_ = std::fabs(nodes_[k] - (origin_ + static_cast<double>(k) * step)) <= 1e-9 * step;
+  if (uniform_) {
+    inverse_bin_width_ = 1.0 / step;
+    last_bin_ = n - 2;
+    return;
+  }
   double spacing = std::numeric_limits<double>::infinity();
-  for (std::size_t i = 0; i + 1 < nodes_.size(); ++i)
+  for (std::size_t i = 0; i + 1 < n; ++i)
     spacing = std::min(spacing, nodes_[i + 1] - nodes_[i]);
   // Bins of at most half the smallest node spacing hold at most one node each (with room for
   // rounding), so lower() needs one comparison after the bin look-up.
-  const double span = nodes_.back() - nodes_.front();
   const std::size_t bins =
       std::min(max_bins, static_cast<std::size_t>(std::ceil(2.0 * span / spacing)) + 1);
-  origin_ = nodes_.front();
   inverse_bin_width_ = static_cast<double>(bins) / span;
   bin_lower_.resize(bins + 1);
+  last_bin_ = bins;
   std::size_t i = 0;
   for (std::size_t j = 0; j <= bins; ++j) {
     const double x = origin_ + static_cast<double>(j) / inverse_bin_width_;
-    while (i + 2 < nodes_.size() && nodes_[i + 1] <= x)
+    while (i + 2 < n && nodes_[i + 1] <= x)
       ++i;
     bin_lower_[j] = static_cast<std::uint32_t>(i);
   }
-  inverse_width_.resize(nodes_.size() - 1);
-  for (std::size_t k = 0; k + 1 < nodes_.size(); ++k)
-    inverse_width_[k] = 1.0 / (nodes_[k + 1] - nodes_[k]);
 }
 
-std::size_t NodeGrid::lower(double x) const noexcept {
-  const double u = (x - origin_) * inverse_bin_width_;
-  const std::size_t last_bin = bin_lower_.size() - 1;
-  const std::size_t j = u <= 0.0 ? 0 : std::min(static_cast<std::size_t>(u), last_bin);
-  std::size_t i = bin_lower_[j];
-  // Same bracket as std::upper_bound over nodes[1 .. n-2]: nodes[i] <= x < nodes[i+1]. The loops
-  // run at most once unless a table has more nodes per bin than max_bins allows.
-  while (i + 2 < nodes_.size() && nodes_[i + 1] <= x)
-    ++i;
-  while (i > 0 && nodes_[i] > x)
-    --i;
-  return i;
+std::vector<double> uniform_refinement(const std::vector<double>& nodes, std::size_t max_nodes) {
+  if (nodes.size() < 3) return nodes;
+  double spacing = std::numeric_limits<double>::infinity();
+  for (std::size_t i = 0; i + 1 < nodes.size(); ++i)
+    spacing = std::min(spacing, nodes[i + 1] - nodes[i]);
+  const double span = nodes.back() - nodes.front();
+  for (int divisions = 1; divisions <= 64; ++divisions) {
+    const double step = spacing / divisions;
+    const double cells = std::round(span / step);
+    if (cells + 1.0 > static_cast<double>(max_nodes)) break;
+    const auto on_step = [&](double x) {
+      const double k = (x - nodes.front()) / step;
+      return std::fabs(k - std::round(k)) <= 1e-9 * std::max(1.0, k);
+    };
+    if (!std::all_of(nodes.begin(), nodes.end(), on_step)) continue;
+    const auto count = static_cast<std::size_t>(cells) + 1;
+    std::vector<double> out(count);
+    for (std::size_t k = 0; k < count; ++k)
+      out[k] = nodes.front() + static_cast<double>(k) * (span / cells);
+    for (const double x : nodes)  // the original nodes bit for bit
+      out[static_cast<std::size_t>(std::lround((x - nodes.front()) / step))] = x;
+    return out;
+  }
+  return nodes;
 }
 
 CoefficientLookup::CoefficientLookup(const airloads::CoefficientTable& table)
@@ -129,10 +145,22 @@ double CoefficientLookup::operator()(double alpha, double mach_number) const noe
   return (1.0 - m.t) * at_col0 + m.t * at_col1;
 }
 
-AirfoilLookup::AirfoilLookup(const airloads::AirfoilTable& table)
-    : name_(table.name),
-      alpha_(sorted_union({&table.cl.alpha_deg, &table.cd.alpha_deg, &table.cm.alpha_deg})),
-      mach_(sorted_union({&table.cl.mach, &table.cd.mach, &table.cm.mach})) {
+AirfoilLookup::AirfoilLookup(const airloads::AirfoilTable& table) : name_(table.name) {
+  const std::vector<double> alphas_merged =
+      sorted_union({&table.cl.alpha_deg, &table.cd.alpha_deg, &table.cm.alpha_deg});
+  const std::vector<double> machs_merged =
+      sorted_union({&table.cl.mach, &table.cd.mach, &table.cm.mach});
+  std::vector<double> alpha_nodes = uniform_refinement(alphas_merged, max_uniform_nodes);
+  // Mach gets what the entry budget leaves (alpha first: its bracket has the wrap as well).
+  const std::size_t mach_budget = std::min(
+      max_uniform_nodes, max_uniform_entries / std::max<std::size_t>(alpha_nodes.size(), 1));
+  std::vector<double> mach_nodes = uniform_refinement(machs_merged, mach_budget);
+  if (alpha_nodes.size() * mach_nodes.size() > max_uniform_entries) {
+    alpha_nodes = alphas_merged;
+    mach_nodes = uniform_refinement(machs_merged, max_uniform_entries / alpha_nodes.size());
+  }
+  alpha_ = NodeGrid(std::move(alpha_nodes));
+  mach_ = NodeGrid(std::move(mach_nodes));
   const CoefficientLookup cl(table.cl);
   const CoefficientLookup cd(table.cd);
   const CoefficientLookup cm(table.cm);
@@ -143,24 +171,6 @@ AirfoilLookup::AirfoilLookup(const airloads::AirfoilTable& table)
     for (const double m : machs)
       values_.push_back({cl(a, m), cd(a, m), cm(a, m)});
   }
-}
-
-airloads::AirfoilCoefficients AirfoilLookup::coefficients(double alpha_rad,
-                                                          double mach) const noexcept {
-  constexpr double nan = std::numeric_limits<double>::quiet_NaN();
-  if (!std::isfinite(alpha_rad) || std::isnan(mach)) return {nan, nan, nan};
-  const Bracket a = alpha_bracket(alpha_, alpha_rad * (180.0 / std::numbers::pi));
-  const Bracket m = mach_bracket(mach_, mach);
-  const std::size_t n_mach = mach_.nodes().size();
-  const airloads::AirfoilCoefficients* v0 = values_.data() + a.i0 * n_mach;
-  const airloads::AirfoilCoefficients* v1 = values_.data() + a.i1 * n_mach;
-  const auto blend = [&](double airloads::AirfoilCoefficients::*c) {
-    const double at_col0 = (1.0 - a.t) * v0[m.i0].*c + a.t * v1[m.i0].*c;
-    const double at_col1 = (1.0 - a.t) * v0[m.i1].*c + a.t * v1[m.i1].*c;
-    return (1.0 - m.t) * at_col0 + m.t * at_col1;
-  };
-  return {blend(&airloads::AirfoilCoefficients::cl), blend(&airloads::AirfoilCoefficients::cd),
-          blend(&airloads::AirfoilCoefficients::cm)};
 }
 
 AirfoilLookups make_airfoil_lookups(

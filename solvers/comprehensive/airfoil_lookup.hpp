@@ -2,18 +2,27 @@
 // Constant-time evaluation of an airfoil table for the blade-element hot loop. It returns what
 // airloads::AirfoilTable::coefficients returns (same bilinear interpolant, same periodic wrapping
 // in alpha and the same Mach clamping, airloads/airfoil_table.cpp) to rounding, but
-//  * finds the bracketing rows through a uniform bin index instead of a binary search, and
 //  * evaluates cl, cd and cm on ONE merged grid: the union of the three coefficients' alpha nodes
 //    by the union of their Mach nodes, each coefficient sampled there from its own interpolant.
 //    A bilinear interpolant is bilinear on every sub-cell of its cells, so re-interpolating the
 //    samples bilinearly on the finer grid gives the same function (C81 tables give cl, cd and cm
-//    their own grids: two bracket searches instead of six).
+//    their own grids: two bracket searches instead of six);
+//  * refines that grid to a uniform one where the nodes allow it exactly: when every node lies on
+//    a common step from the first (C81 tables are tabulated in whole or half degrees and in Mach
+//    steps of 0.05 or 0.1), the grid of that step holds every original node, the same sub-cell
+//    argument makes the interpolant unchanged, and the bracket is one multiplication and a
+//    truncation (NodeGrid::uniform). The refinement stops at max_uniform_nodes per axis and
+//    max_uniform_entries in all; a table whose nodes have no such step keeps its merged grid with
+//    a uniform bin index over it (one comparison after the look-up).
 // The loop evaluates the tables N_b x elements x 4 stages x N_psi times per revolution.
 // tests/comprehensive/test_blade_elements.cpp checks the agreement on random points and at every
-// node.
+// node, for a table on a uniform refinement and for one without a common step.
 
+#include <algorithm>
+#include <cmath>
 #include <cstddef>
 #include <cstdint>
+#include <limits>
 #include <map>
 #include <memory>
 #include <numbers>
@@ -24,15 +33,40 @@
 
 namespace rotorcouple::comprehensive {
 
-// Uniform-bin bracketing of a sorted node list.
+// x mod 360 in [0, 360), exactly as airloads/airfoil_table.cpp wraps alpha (deg).
+inline double wrap_full_turn_deg(double x) noexcept {
+  double r = std::fmod(x, 360.0);
+  if (r < 0.0) r += 360.0;
+  if (r >= 360.0) r -= 360.0;
+  return r;
+}
+
+// Bracketing of a sorted node list: nodes on a uniform step (an O(1) index), otherwise a uniform
+// bin index over the nodes.
 class NodeGrid {
  public:
   NodeGrid() = default;
   explicit NodeGrid(std::vector<double> nodes);
   const std::vector<double>& nodes() const noexcept { return nodes_; }
   double inverse_width(std::size_t i) const noexcept { return inverse_width_[i]; }
-  // i with nodes[i] <= x < nodes[i+1] (i = n - 2 at x = nodes.back()); x inside the grid.
-  std::size_t lower(double x) const noexcept;
+  // Whether the nodes are equally spaced (to 1e-9 of the step).
+  bool uniform() const noexcept { return uniform_; }
+  // i with nodes[i] <= x < nodes[i+1] (i = n - 2 at x = nodes.back()); x inside the grid. On a
+  // uniform grid a node x may land in the cell below it (t = 1 instead of t = 0 in the next one):
+  // the same interpolated value to rounding.
+  std::size_t lower(double x) const noexcept {
+    const double u = (x - origin_) * inverse_bin_width_;
+    const std::size_t j = u <= 0.0 ? 0 : std::min(static_cast<std::size_t>(u), last_bin_);
+    if (uniform_) return j;
+    std::size_t i = bin_lower_[j];
+    // Same bracket as std::upper_bound over nodes[1 .. n-2]: nodes[i] <= x < nodes[i+1]. The
+    // loops run at most once unless a table has more nodes per bin than max_bins allows.
+    while (i + 2 < nodes_.size() && nodes_[i + 1] <= x)
+      ++i;
+    while (i > 0 && nodes_[i] > x)
+      --i;
+    return i;
+  }
 
  private:
   std::vector<double> nodes_;
@@ -40,7 +74,14 @@ class NodeGrid {
   std::vector<double> inverse_width_;     // 1/(nodes[i+1] - nodes[i])
   double origin_ = 0.0;
   double inverse_bin_width_ = 0.0;
+  std::size_t last_bin_ = 0;  // uniform: the last cell, n - 2
+  bool uniform_ = false;
 };
+
+// The nodes x_0 + k h, k = 0..K, of the largest step h = (smallest spacing)/j, j = 1..64, on which
+// every node lies (to 1e-9 h), with the given nodes kept bit for bit where they fall; the nodes
+// unchanged if there is none with at most max_nodes nodes.
+std::vector<double> uniform_refinement(const std::vector<double>& nodes, std::size_t max_nodes);
 
 // One coefficient c(alpha, M) of a table on its own grid.
 class CoefficientLookup {
@@ -56,14 +97,68 @@ class CoefficientLookup {
 
 class AirfoilLookup {
  public:
+  static constexpr std::size_t max_uniform_nodes = 4096;     // per axis
+  static constexpr std::size_t max_uniform_entries = 65536;  // alpha x Mach (1.5 MB)
+
   explicit AirfoilLookup(const airloads::AirfoilTable& table);
-  airloads::AirfoilCoefficients coefficients(double alpha_rad, double mach) const noexcept;
+  // Inline: the blade-element loop calls it for every element and stage.
+  airloads::AirfoilCoefficients coefficients(double alpha_rad, double mach) const noexcept {
+    constexpr double nan = std::numeric_limits<double>::quiet_NaN();
+    if (!std::isfinite(alpha_rad) || std::isnan(mach)) return {nan, nan, nan};
+    std::size_t a0 = 0, a1 = 0;
+    double ta = 0.0;
+    alpha_bracket(alpha_rad * (180.0 / std::numbers::pi), a0, a1, ta);
+    std::size_t m0 = 0, m1 = 0;
+    double tm = 0.0;
+    const std::vector<double>& machs = mach_.nodes();
+    if (machs.size() >= 2) {
+      const double m = std::clamp(mach, machs.front(), machs.back());
+      m0 = mach_.lower(m);
+      m1 = m0 + 1;
+      tm = (m - machs[m0]) * mach_.inverse_width(m0);
+    }
+    const std::size_t n_mach = machs.size();
+    const airloads::AirfoilCoefficients* v0 = values_.data() + a0 * n_mach;
+    const airloads::AirfoilCoefficients* v1 = values_.data() + a1 * n_mach;
+    const auto blend = [&](double airloads::AirfoilCoefficients::*c) {
+      const double at_col0 = (1.0 - ta) * v0[m0].*c + ta * v1[m0].*c;
+      const double at_col1 = (1.0 - ta) * v0[m1].*c + ta * v1[m1].*c;
+      return (1.0 - tm) * at_col0 + tm * at_col1;
+    };
+    return {blend(&airloads::AirfoilCoefficients::cl), blend(&airloads::AirfoilCoefficients::cd),
+            blend(&airloads::AirfoilCoefficients::cm)};
+  }
   const std::string& name() const noexcept { return name_; }
+  // Whether the look-up grid is uniform in alpha and in Mach (the O(1) bracket).
+  bool uniform_alpha() const noexcept { return alpha_.uniform(); }
+  bool uniform_mach() const noexcept { return mach_.uniform(); }
+  std::size_t grid_size() const noexcept { return values_.size(); }
 
  private:
+  // Bracket [i0, i1] and weight t of i1 for alpha (deg) on nodes that wrap periodically over a
+  // full turn, exactly as airloads/airfoil_table.cpp: outside [first, last] alpha is moved by
+  // whole turns into [first, first + 360); beyond `last` the segment from `last` to first + 360
+  // closes the turn.
+  void alpha_bracket(double alpha_deg, std::size_t& i0, std::size_t& i1, double& t) const noexcept {
+    const std::vector<double>& nodes = alpha_.nodes();
+    const double first = nodes.front();
+    const double last = nodes.back();
+    double a = alpha_deg;
+    if (a < first || a > last) a = first + wrap_full_turn_deg(a - first);
+    if (a <= last) {
+      i0 = alpha_.lower(a);
+      i1 = i0 + 1;
+      t = (a - nodes[i0]) * alpha_.inverse_width(i0);
+      return;
+    }
+    i0 = nodes.size() - 1;
+    i1 = 0;
+    t = (a - last) / (first + 360.0 - last);
+  }
+
   std::string name_;
-  NodeGrid alpha_;                                     // union of the alpha nodes (deg)
-  NodeGrid mach_;                                      // union of the Mach nodes
+  NodeGrid alpha_;                                     // merged alpha nodes (deg), refined
+  NodeGrid mach_;                                      // merged Mach nodes, refined
   std::vector<airloads::AirfoilCoefficients> values_;  // row-major alpha x Mach
 };
 

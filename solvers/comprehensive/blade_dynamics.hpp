@@ -90,6 +90,15 @@ class BladeDynamics {
   virtual void accelerations(std::span<const double> q, std::span<const double> dq,
                              double omega_rad_s, std::span<const double> Q,
                              std::span<double> ddq) const = 0;
+  // The same for the coordinates of blade `blade` only, for independent_identical_blades(): ddq
+  // has coordinate_count() entries, those of the other blades are left unspecified. The
+  // blade-symmetric march needs blade 1's alone (RotorModel). Default: accelerations().
+  virtual void blade_accelerations(int blade, std::span<const double> q, std::span<const double> dq,
+                                   double omega_rad_s, std::span<const double> Q,
+                                   std::span<double> ddq) const {
+    static_cast<void>(blade);
+    accelerations(q, dq, omega_rad_s, Q, ddq);
+  }
 
   // A starting state with every blade at flap angle `coning_rad`, no lag, no rates.
   virtual void initial_state(double coning_rad, std::span<double> q,

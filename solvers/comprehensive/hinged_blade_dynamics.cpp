@@ -166,8 +166,10 @@ HingedBladeDynamics::Pose HingedBladeDynamics::pose(int blade, std::span<const d
   }
   p.cb = std::cos(p.flap);
   p.sb = std::sin(p.flap);
-  p.cz = std::cos(p.lag);
-  p.sz = std::sin(p.lag);
+  // Without a lag hinge zeta = 0: its cos and sin are not evaluated (the march forms three
+  // poses per blade and derivative evaluation).
+  p.cz = lag_ ? std::cos(p.lag) : 1.0;
+  p.sz = lag_ ? std::sin(p.lag) : 0.0;
   p.e1 = {p.cb, 0.0, p.sb};
   p.e3 = {-p.sb, 0.0, p.cb};
   p.span = p.cz * p.e1 - p.sz * unit_j_;
@@ -338,24 +340,44 @@ void HingedBladeDynamics::accelerations(std::span<const double> q, std::span<con
     ddq[0] = (total_force + (Q[0] + spring) / omega2) / total_mass;
     return;
   }
-  for (int b = 0; b < blades_; ++b) {
-    const std::size_t i = static_cast<std::size_t>(b) * per_blade_;
-    const Pose ps = pose(b, q, dq);
-    hinge_inertia(ps, mass, force);
-    const double flap_moment =
-        Q[i] - flap_spring_ * (ps.flap - precone_rad_) - flap_damper_ * omega_rad_s * ps.flap_rate;
-    const double f0 = force[0] + flap_moment / omega2;
-    if (!lag_) {
-      ddq[i] = f0 / mass[0][0];
-      continue;
-    }
-    const double lag_moment =
-        Q[i + 1] - lag_spring_ * ps.lag - lag_damper_ * omega_rad_s * ps.lag_rate;
-    const double f1 = force[1] + lag_moment / omega2;
-    const double det = mass[0][0] * mass[1][1] - mass[0][1] * mass[1][0];
-    ddq[i] = (mass[1][1] * f0 - mass[0][1] * f1) / det;
-    ddq[i + 1] = (mass[0][0] * f1 - mass[1][0] * f0) / det;
+  for (int b = 0; b < blades_; ++b)
+    own_accelerations(b, q, dq, omega_rad_s, Q, ddq);
+}
+
+void HingedBladeDynamics::blade_accelerations(int blade, std::span<const double> q,
+                                              std::span<const double> dq, double omega_rad_s,
+                                              std::span<const double> Q,
+                                              std::span<double> ddq) const {
+  if (type_ == HubType::teetering) {  // one shared coordinate
+    accelerations(q, dq, omega_rad_s, Q, ddq);
+    return;
   }
+  own_accelerations(blade, q, dq, omega_rad_s, Q, ddq);
+}
+
+void HingedBladeDynamics::own_accelerations(int b, std::span<const double> q,
+                                            std::span<const double> dq, double omega_rad_s,
+                                            std::span<const double> Q,
+                                            std::span<double> ddq) const {
+  const double omega2 = omega_rad_s * omega_rad_s;
+  double mass[2][2];
+  double force[2];
+  const std::size_t i = static_cast<std::size_t>(b) * per_blade_;
+  const Pose ps = pose(b, q, dq);
+  hinge_inertia(ps, mass, force);
+  const double flap_moment =
+      Q[i] - flap_spring_ * (ps.flap - precone_rad_) - flap_damper_ * omega_rad_s * ps.flap_rate;
+  const double f0 = force[0] + flap_moment / omega2;
+  if (!lag_) {
+    ddq[i] = f0 / mass[0][0];
+    return;
+  }
+  const double lag_moment =
+      Q[i + 1] - lag_spring_ * ps.lag - lag_damper_ * omega_rad_s * ps.lag_rate;
+  const double f1 = force[1] + lag_moment / omega2;
+  const double det = mass[0][0] * mass[1][1] - mass[0][1] * mass[1][0];
+  ddq[i] = (mass[1][1] * f0 - mass[0][1] * f1) / det;
+  ddq[i + 1] = (mass[0][0] * f1 - mass[1][0] * f0) / det;
 }
 
 void HingedBladeDynamics::initial_state(double coning_rad, std::span<double> q,

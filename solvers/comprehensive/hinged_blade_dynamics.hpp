@@ -53,6 +53,9 @@ class HingedBladeDynamics final : public BladeDynamics {
                               std::span<double> Q) const override;
   void accelerations(std::span<const double> q, std::span<const double> dq, double omega_rad_s,
                      std::span<const double> Q, std::span<double> ddq) const override;
+  void blade_accelerations(int blade, std::span<const double> q, std::span<const double> dq,
+                           double omega_rad_s, std::span<const double> Q,
+                           std::span<double> ddq) const override;
   void initial_state(double coning_rad, std::span<double> q, std::span<double> dq) const override;
   double flap_inertia_kg_m2() const override { return flap_inertia_kg_m2_; }
   double flap_frequency_squared_per_rev2(double omega_rad_s) const override;
@@ -85,6 +88,10 @@ class HingedBladeDynamics final : public BladeDynamics {
   // Blade-level inertial terms in hinge space: mass matrix (flap, lag) and generalized inertial
   // force -sum dm J^T (h + 2 k x p' + k x (k x p)).
   void hinge_inertia(const Pose& pose, double mass[2][2], double force[2]) const;
+  // ddq of articulated/hingeless blade b (its flap and lag entries).
+  void own_accelerations(int b, std::span<const double> q, std::span<const double> dq,
+                         double omega_rad_s, std::span<const double> Q,
+                         std::span<double> ddq) const;
 
   HubType type_;
   int blades_;

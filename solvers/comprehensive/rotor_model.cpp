@@ -12,6 +12,7 @@
 #include "solvers/comprehensive/anderson_acceleration.hpp"
 #include "solvers/comprehensive/hinged_blade_dynamics.hpp"
 #include "solvers/comprehensive/inflow_model.hpp"
+#include "solvers/comprehensive/rational_atan2.hpp"
 
 namespace rotorcouple::comprehensive {
 namespace {
@@ -111,6 +112,71 @@ Harmonics harmonics_of(const std::vector<double>& samples, int order) {
   return h;
 }
 
+// Work arrays of the vectorised element passes, aligned to the widest vector (64 bytes): with
+// every array aligned, the compiler's vector loops start at element 0 whatever the heap gives,
+// so each element always takes the same (vector or scalar remainder) instruction path and a
+// march repeats bit for bit (RotorModel.AcceleratedMarchReachesThePlainMarchsPeriodicState).
+using AlignedDoubles = std::vector<double, Eigen::aligned_allocator<double>>;
+
+// The air velocity of lifting_line_loads (PeriodicSolver): relative to the hub in the blade's
+// rotating azimuth frame (x radial, y tangential, z up, m/s), the shaft speed and tip speed, and
+// the control pitch at the blade's azimuth.
+struct ElementWind {
+  double air_x, air_y, air_z;
+  double omega_rad_s, tip_speed_m_s;
+  double control_rad;
+};
+
+// Pass 1 of lifting_line_loads: w = air - lambda_i Omega R k - (Omega k x p + dp/dt),
+// U_T = -w.e_t, U_P = -w.e_n, U^2 and the section pitch theta = controls + twist + increment
+// (written to pitch, then turned into alpha by inflow_angles).
+void relative_wind(std::size_t n, const SectionMotion* motion, const double* __restrict lambda_i,
+                   const double* __restrict twist, const ElementWind& wind, double* __restrict ut,
+                   double* __restrict up, double* __restrict pitch, double* __restrict speed2) {
+  const double omega = wind.omega_rad_s;
+  const double air_x = wind.air_x, air_y = wind.air_y, air_z = wind.air_z;
+  const double tip_speed = wind.tip_speed_m_s, control = wind.control_rad;
+  for (std::size_t e = 0; e < n; ++e) {
+    const SectionMotion& m = motion[e];
+    const double wx = air_x + omega * m.position_m.y() - m.velocity_m_s.x();
+    const double wy = air_y - omega * m.position_m.x() - m.velocity_m_s.y();
+    const double wz = air_z - lambda_i[e] * tip_speed - m.velocity_m_s.z();
+    const double t = -(wx * m.forward.x() + wy * m.forward.y() + wz * m.forward.z());
+    const double p = -(wx * m.normal.x() + wy * m.normal.y() + wz * m.normal.z());
+    ut[e] = t;
+    up[e] = p;
+    speed2[e] = t * t + p * p;
+    pitch[e] = control + twist[e] + m.pitch_rad;
+  }
+}
+
+// Pass 2: phi = atan2(U_P, U_T) (rational_atan2.hpp: std::atan2 to 2 ulp, inline, so the loop
+// vectorises), cos and sin phi, Mach, alpha = theta - phi in [-pi, pi) (pitch in, alpha out) and
+// the force scale q c = rho U^2 c/2 (U^2 in, q c out). In still air (U = 0) phi = 0, cos phi = 1.
+void inflow_angles(std::size_t n, const double* __restrict ut, const double* __restrict up,
+                   const double* __restrict speed, const double* __restrict chord, double half_rho,
+                   double sound_m_s, double* __restrict pitch_alpha,
+                   double* __restrict speed2_scale, double* __restrict phi,
+                   double* __restrict cos_phi, double* __restrict sin_phi,
+                   double* __restrict mach) {
+  constexpr double pi = std::numbers::pi;
+  for (std::size_t e = 0; e < n; ++e) {
+    const double speed2 = speed2_scale[e];
+    const bool moving = speed2 > 0.0;
+    const double divisor = moving ? speed[e] : 1.0;
+    const double angle = rational_atan2(up[e], ut[e]);  // (0, 0) gives 0
+    phi[e] = angle;
+    cos_phi[e] = moving ? ut[e] / divisor : 1.0;
+    sin_phi[e] = up[e] / divisor;
+    mach[e] = speed[e] / sound_m_s;
+    pitch_alpha[e] -= angle;
+    speed2_scale[e] = half_rho * speed2 * chord[e];
+  }
+  // Into [-pi, pi) with Eigen's packet floor (std::floor keeps GCC's loop scalar).
+  Eigen::Map<Eigen::ArrayXd> alpha(pitch_alpha, static_cast<Eigen::Index>(n));
+  alpha -= 2.0 * pi * ((alpha + pi) / (2.0 * pi)).floor();
+}
+
 }  // namespace
 
 PeriodicResponseError::PeriodicResponseError(int revolutions, double residual, double tolerance)
@@ -198,9 +264,15 @@ class PeriodicSolver {
     for (const BladeStation& s : elements.stations) {
       cos_twist_.push_back(std::cos(s.twist_rad));
       sin_twist_.push_back(std::sin(s.twist_rad));
+      twist_.push_back(s.twist_rad);
+      chord_.push_back(s.chord_m);
     }
+    for (AlignedDoubles* v :
+         {&flow_ut_, &flow_up_, &flow_speed_, &flow_alpha_, &flow_mach_, &flow_phi_, &flow_cos_,
+          &flow_sin_, &flow_scale_, &flow_cl_, &flow_cd_, &flow_cm_})
+      v->resize(n_elements_);
     loads_.resize(n_elements_);
-    lambda_i_.resize(n_elements_);
+    lambda_i_.resize(static_cast<std::size_t>(blades_) * n_elements_);  // per blade
     generalized_.resize(n_q_);
     forcing_.resize(2 * n_lines * n_elements_);
     forcing_azimuths_.resize(2 * n_lines);
@@ -473,56 +545,66 @@ class PeriodicSolver {
     return r;
   }
 
-  // The lifting-line load vectors of one element (no delta airloads): the arithmetic of section()
-  // reduced to what the march needs. The relative wind, U_T and U_P, phi = atan2(U_P, U_T),
-  // alpha = theta - phi, the table look-up, the tip loss on the lift and F_z, F_x, M' are those
-  // of section() and airloads::section_airloads (docs/section-aerodynamics.md); the normal and
-  // chord forces, the Mach-scaled coefficients and cos/sin of the pitch and of alpha, which only
-  // the maps report, are not formed. air_x, air_y: the air velocity relative to the hub in the
-  // blade's rotating azimuth frame (radial, tangential).
-  SectionLoad lifting_line_element(const BladeStation& s, const SectionMotion& m, double air_x,
-                                   double air_y, double lambda_i, double pitch_rad) const {
-    constexpr double pi = std::numbers::pi;
-    const Eigen::Vector3d& p = m.position_m;
-    const Eigen::Vector3d& v = m.velocity_m_s;
-    // w = air - (Omega k x p + dp/dt).
-    const double wx = air_x + omega_ * p.y() - v.x();
-    const double wy = air_y - omega_ * p.x() - v.y();
-    const double wz = air_z_ - lambda_i * tip_speed_ - v.z();
-    const double ut = -(wx * m.forward.x() + wy * m.forward.y() + wz * m.forward.z());
-    const double up = -(wx * m.normal.x() + wy * m.normal.y() + wz * m.normal.z());
-    const double speed2 = ut * ut + up * up;
-    double phi = 0.0, cos_phi = 1.0, sin_phi = 0.0, mach = 0.0;
-    if (speed2 > 0.0) {
-      const double speed = std::sqrt(speed2);
-      phi = std::atan2(up, ut);
-      cos_phi = ut / speed;
-      sin_phi = up / speed;
-      mach = speed / sound_;
+  // The lifting-line load vectors of one blade's elements (no delta airloads) into loads_: the
+  // arithmetic of section() reduced to what the march needs. The relative wind, U_T and U_P,
+  // phi = atan2(U_P, U_T), alpha = theta - phi, the table look-up, the tip loss on the lift and
+  // F_z, F_x, M' are those of section() and airloads::section_airloads
+  // (docs/section-aerodynamics.md); the normal and chord forces, the Mach-scaled coefficients and
+  // cos/sin of the pitch and of alpha, which only the maps report, are not formed. air_x, air_y:
+  // the air velocity relative to the hub in the blade's rotating azimuth frame (radial,
+  // tangential); control: the control pitch at the blade's azimuth.
+  // Passes over the elements with structure of arrays in between: the flow (relative_wind,
+  // inflow_angles: pure arithmetic with selects, square roots, divisions and the inline atan2,
+  // which GCC vectorises across the elements, -fopt-info-vec), the table look-ups (data-dependent
+  // gathers, scalar) and the load vectors (scalar: stores into the SectionLoad array).
+  void lifting_line_loads(double air_x, double air_y, double control,
+                          std::span<const double> lambda_i) {
+    const std::size_t n = n_elements_;
+    const ElementWind wind{air_x, air_y, air_z_, omega_, tip_speed_, control};
+    relative_wind(n, motion_.data(), lambda_i.data(), twist_.data(), wind, flow_ut_.data(),
+                  flow_up_.data(), flow_alpha_.data(), flow_scale_.data());
+    // Eigen's packet square root (std::sqrt's errno path would keep the loop scalar).
+    const auto count = static_cast<Eigen::Index>(n);
+    Eigen::Map<Eigen::ArrayXd>(flow_speed_.data(), count) =
+        Eigen::Map<const Eigen::ArrayXd>(flow_scale_.data(), count).sqrt();
+    inflow_angles(n, flow_ut_.data(), flow_up_.data(), flow_speed_.data(), chord_.data(),
+                  0.5 * density_, sound_, flow_alpha_.data(), flow_scale_.data(), flow_phi_.data(),
+                  flow_cos_.data(), flow_sin_.data(), flow_mach_.data());
+    const BladeStation* const stations = elements_.stations.data();
+    for (std::size_t e = 0; e < n; ++e) {
+      const BladeStation& s = stations[e];
+      const airloads::AirfoilCoefficients c = s.airfoil(flow_alpha_[e], flow_mach_[e]);
+      // Tip loss as a factor on the lift (tip_loss.hpp).
+      flow_cl_[e] = c.cl * (elements_.flow_dependent_tip_loss
+                                ? input_.tip_loss.factor(s.r_R, flow_phi_[e], blades_)
+                                : s.tip_loss_factor);
+      flow_cd_[e] = c.cd;
+      flow_cm_[e] = c.cm;
     }
-    double alpha = pitch_rad - phi;
-    alpha -= 2.0 * pi * std::floor((alpha + pi) / (2.0 * pi));  // into [-pi, pi)
-    airloads::AirfoilCoefficients c = s.airfoil(alpha, mach);
-    c.cl *= elements_.flow_dependent_tip_loss ? input_.tip_loss.factor(s.r_R, phi, blades_)
-                                              : s.tip_loss_factor;
-    const double q = 0.5 * density_ * speed2 * s.chord_m;  // force scale, N/m
-    const double lift = q * c.cl;
-    const double drag = q * c.cd;
-    const double thrust = lift * cos_phi - drag * sin_phi;
-    const double in_plane = lift * sin_phi + drag * cos_phi;
-    SectionLoad load;
-    load.force_N_per_m = thrust * m.normal - in_plane * m.forward;
-    load.moment_Nm_per_m = (q * s.chord_m * c.cm) * m.span;
-    return load;
+    for (std::size_t e = 0; e < n; ++e) {
+      const SectionMotion& m = motion_[e];
+      const double q = flow_scale_[e];
+      const double lift = q * flow_cl_[e];
+      const double drag = q * flow_cd_[e];
+      const double thrust = lift * flow_cos_[e] - drag * flow_sin_[e];
+      const double in_plane = lift * flow_sin_[e] + drag * flow_cos_[e];
+      SectionLoad& load = loads_[e];
+      load.force_N_per_m = thrust * m.normal - in_plane * m.forward;
+      load.moment_Nm_per_m = (q * chord_[e] * flow_cm_[e]) * m.span;
+    }
   }
 
   // Loads of one blade at azimuth psi_b: generalized forces added to Q (if given), the inflow
   // forcing dC_T/dr per element, and the blade's contribution to the hub loads (if recording).
+  // same_inflow: the induced inflow of this blade's elements from the previous call is valid.
   void blade_loads(int blade, double psi_b, std::span<const double> q, std::span<const double> dq,
-                   std::span<double>* Q, std::span<double> forcing, bool record) {
+                   std::span<double>* Q, std::span<double> forcing, bool record,
+                   bool same_inflow = false) {
     const std::span<const BladeStation> stations(elements_.stations);
     dynamics_.section_motion(blade, q, dq, omega_, stations, motion_);
-    inflow_->induced_inflow_on_stations(psi_b, lambda_i_);
+    const std::span<double> lambda_i(
+        lambda_i_.data() + static_cast<std::size_t>(blade) * n_elements_, n_elements_);
+    if (!same_inflow) inflow_->induced_inflow_on_stations(psi_b, lambda_i);
     const double cos_psi = std::cos(psi_b);
     const double sin_psi = std::sin(psi_b);
     std::size_t k0 = 0, k1 = 0;
@@ -542,6 +624,7 @@ class PeriodicSolver {
     // Air velocity relative to the hub in the blade's rotating azimuth frame (section()).
     const double air_radial = air_x_ * cos_psi + air_y_ * sin_psi;
     const double air_tangential = -air_x_ * sin_psi + air_y_ * cos_psi;
+    if (!has_delta) lifting_line_loads(air_radial, air_tangential, control, lambda_i);
     for (std::size_t e = 0; e < n_elements_; ++e) {
       const BladeStation& station = elements_.stations[e];
       if (has_delta) {
@@ -555,14 +638,11 @@ class PeriodicSolver {
                                cos_blade * cos_twist_[e] - sin_blade * sin_twist_[e],
                                sin_blade * cos_twist_[e] + cos_blade * sin_twist_[e]};
         const SectionResult r =
-            section(station, motion_[e], cos_psi, sin_psi, lambda_i_[e], pitch, &d);
+            section(station, motion_[e], cos_psi, sin_psi, lambda_i[e], pitch, &d);
         loads_[e] = r.load;
         const SectionLoad& driving = delta_forces_inflow ? r.load : r.lifting_line_load;
         forcing[e] = driving.force_N_per_m.z() * force_scale_;
       } else {
-        loads_[e] =
-            lifting_line_element(station, motion_[e], air_radial, air_tangential, lambda_i_[e],
-                                 control + station.twist_rad + motion_[e].pitch_rad);
         forcing[e] = loads_[e].force_N_per_m.z() * force_scale_;
       }
       if (record) {
@@ -571,7 +651,7 @@ class PeriodicSolver {
         force += w * load.force_N_per_m;
         moment += w * (motion_[e].position_m.cross(load.force_N_per_m) + load.moment_Nm_per_m);
         const double rr = elements_.stations[e].r_R;
-        induced += lambda_i_[e] * rr * w;
+        induced += lambda_i[e] * rr * w;
         area += rr * w;
       }
     }
@@ -589,8 +669,10 @@ class PeriodicSolver {
   }
 
   // y' = f(psi, y) for y = (q, q'); inflow forcing of every blade into `forcing` (N_b lines).
+  // same_inflow: the inflow state and psi are those of the previous call, whose induced inflow
+  // at the elements is reused (RK4 stages 2 and 3).
   void derivative(double psi, std::span<const double> y, std::span<double> dy,
-                  std::span<double> forcing, bool record) {
+                  std::span<double> forcing, bool record, bool same_inflow = false) {
     std::span<const double> q = y.subspan(0, n_q_);
     std::span<const double> dq = y.subspan(n_q_, n_q_);
     std::fill(generalized_.begin(), generalized_.end(), 0.0);
@@ -598,10 +680,15 @@ class PeriodicSolver {
     for (int b = 0; b < computed_blades_; ++b) {
       const double psi_b = psi + two_pi * b / blades_;
       blade_loads(b, psi_b, q, dq, &Q,
-                  forcing.subspan(static_cast<std::size_t>(b) * n_elements_, n_elements_), record);
+                  forcing.subspan(static_cast<std::size_t>(b) * n_elements_, n_elements_), record,
+                  same_inflow);
     }
     std::copy(dq.begin(), dq.end(), dy.begin());
-    dynamics_.accelerations(q, dq, omega_, generalized_, dy.subspan(n_q_, n_q_));
+    if (symmetric_) {
+      dynamics_.blade_accelerations(0, q, dq, omega_, generalized_, dy.subspan(n_q_, n_q_));
+    } else {
+      dynamics_.accelerations(q, dq, omega_, generalized_, dy.subspan(n_q_, n_q_));
+    }
     if (symmetric_) {
       // Only blade 1 is marched; the other blades' coordinates are filled in from its
       // trajectory when the solution is reported.
@@ -678,7 +765,7 @@ class PeriodicSolver {
     derivative(psi + 0.5 * h, stage_, k2_, end, false);
     for (std::size_t i = 0; i < dim; ++i)
       stage_[i] = y_[i] + 0.5 * h * k2_[i];
-    derivative(psi + 0.5 * h, stage_, k3_, end, false);
+    derivative(psi + 0.5 * h, stage_, k3_, end, false, true);  // stage 2's psi and inflow
     inflow_->set_state(x_end_);
     for (std::size_t i = 0; i < dim; ++i)
       stage_[i] = y_[i] + h * k3_[i];
@@ -931,8 +1018,15 @@ class PeriodicSolver {
   ElementDeltaTable delta_;
   std::vector<SectionMotion> motion_;
   std::vector<SectionLoad> loads_;
-  std::vector<double> lambda_i_, generalized_, forcing_, forcing_azimuths_;
+  AlignedDoubles lambda_i_;  // per blade, n_elements_ each
+  std::vector<double> generalized_, forcing_, forcing_azimuths_;
   std::vector<double> cos_twist_, sin_twist_;  // of each element's built-in twist
+  AlignedDoubles twist_, chord_;               // of each element (structure of arrays)
+  // Work of lifting_line_loads, per element: U_T, U_P, U, alpha, Mach, phi, cos and sin phi,
+  // q c, cl (with the tip loss), cd, cm.
+  AlignedDoubles flow_ut_, flow_up_, flow_speed_, flow_alpha_, flow_mach_, flow_phi_, flow_cos_,
+      flow_sin_, flow_scale_;
+  AlignedDoubles flow_cl_, flow_cd_, flow_cm_;
   std::vector<double> y_, stage_, k1_, k2_, k3_, k4_;
   std::vector<double> x_start_, x_end_, x_half_;  // inflow states of the step
   std::vector<double> history_y_, history_x_;

@@ -137,6 +137,42 @@ TEST(BladeDynamics, RotatingLagFrequency) {
   EXPECT_EQ(d.coordinate_name(2), "blade 2 flap");
 }
 
+// One blade's accelerations (the blade-symmetric march's) are those of the whole rotor's
+// equations for that blade: bit for bit, the same arithmetic. A teetering rotor's one shared
+// coordinate comes from the whole system.
+TEST(BladeDynamics, OneBladesAccelerationsAreTheRotorsForThatBlade) {
+  UniformRotor rotor;
+  rotor.hub.flap_hinge_offset_m = 0.05 * rotor.radius_m;
+  rotor.hub.lag_hinge = true;
+  rotor.hub.lag_hinge_offset_m = 0.08 * rotor.radius_m;
+  rotor.hub.lag_spring_Nm_rad = 1e3;
+  const HingedBladeDynamics d(rotor.input());
+  const std::size_t n = d.coordinate_count();
+  ASSERT_EQ(n, 8u);
+  std::vector<double> q(n), dq(n), Q(n), all(n), one(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    q[i] = 0.01 * static_cast<double>(i + 1) - 0.03;
+    dq[i] = 0.002 * static_cast<double>(i) - 0.005;
+    Q[i] = 50.0 * static_cast<double>(i % 3) - 40.0;
+  }
+  d.accelerations(q, dq, rotor.omega_rad_s, Q, all);
+  for (int b = 0; b < rotor.blades; ++b) {
+    d.blade_accelerations(b, q, dq, rotor.omega_rad_s, Q, one);
+    const std::size_t i = static_cast<std::size_t>(b) * d.coordinates_per_blade();
+    EXPECT_EQ(one[i], all[i]) << "blade " << b << " flap";
+    EXPECT_EQ(one[i + 1], all[i + 1]) << "blade " << b << " lag";
+  }
+  UniformRotor teeter;
+  teeter.blades = 2;
+  teeter.hub.type = HubType::teetering;
+  const HingedBladeDynamics t(teeter.input());
+  const std::vector<double> tq{0.02}, tdq{-0.01}, tQ{30.0};
+  std::vector<double> t_all(1), t_one(1);
+  t.accelerations(tq, tdq, teeter.omega_rad_s, tQ, t_all);
+  t.blade_accelerations(1, tq, tdq, teeter.omega_rad_s, tQ, t_one);
+  EXPECT_EQ(t_one[0], t_all[0]);
+}
+
 // A teetering rotor has one coordinate; its natural frequency is 1/rev whatever the precone
 // (both blades' centrifugal moments about the teeter axis add up to 2 I cos(2 beta_p) q).
 TEST(BladeDynamics, TeeteringRotorFlapsAtOnePerRev) {

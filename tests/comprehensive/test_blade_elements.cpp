@@ -4,7 +4,9 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <numbers>
 #include <random>
+#include <vector>
 
 #include "airloads/airfoil_io.hpp"
 #include "test_rotor_cases.hpp"
@@ -43,6 +45,67 @@ TEST(AirfoilLookup, EqualsTheAirfoilTableEverywhere) {
     }
   }
   EXPECT_TRUE(std::isnan(lookup.coefficients(std::nan(""), 0.3).cl));
+}
+
+// Every node of the C81 table lies on a 0.5 deg lattice in alpha and a 0.05 lattice in Mach: the
+// look-up runs on that uniform grid (the O(1) bracket), the test above shows it is the table.
+TEST(AirfoilLookup, TheC81TableRunsOnItsUniformRefinement) {
+  const AirfoilLookup lookup(*naca0012());
+  EXPECT_TRUE(lookup.uniform_alpha());
+  EXPECT_TRUE(lookup.uniform_mach());
+  EXPECT_EQ(lookup.grid_size(), 721u * 21u);  // -180:0.5:180 x 0:0.05:1
+}
+
+TEST(AirfoilLookup, UniformRefinementKeepsTheNodesOrGivesUp) {
+  // 0, 0.5, 2, 3.5: step 0.5, the given nodes bit for bit.
+  const std::vector<double> nodes = {0.0, 0.5, 2.0, 3.5};
+  const std::vector<double> fine = uniform_refinement(nodes, 100);
+  ASSERT_EQ(fine.size(), 8u);
+  for (std::size_t k = 0; k < fine.size(); ++k)
+    EXPECT_NEAR(fine[k], 0.5 * static_cast<double>(k), 1e-15);
+  EXPECT_EQ(fine[4], 2.0);
+  EXPECT_EQ(fine[7], 3.5);
+  // Decimal nodes that are not exact binary multiples of the step (0.75 = 15 x 0.05).
+  const std::vector<double> mach = {0.0, 0.2, 0.3, 0.75, 0.8, 1.0};
+  const std::vector<double> mach_fine = uniform_refinement(mach, 100);
+  ASSERT_EQ(mach_fine.size(), 21u);
+  EXPECT_EQ(mach_fine[15], 0.75);
+  // No common step (1/sqrt 2 against 1), or more nodes than allowed: unchanged.
+  const std::vector<double> irrational = {0.0, 1.0, 1.0 + std::sqrt(0.5), 3.0};
+  EXPECT_EQ(uniform_refinement(irrational, 4096), irrational);
+  EXPECT_EQ(uniform_refinement(nodes, 7), nodes);
+}
+
+// A table whose alpha nodes have no common step keeps the merged grid with the bin index; the
+// look-up is still the table's interpolant (same bound as above).
+TEST(AirfoilLookup, WithoutACommonStepEqualsTheTableToo) {
+  airloads::AirfoilTable t;
+  t.name = "irregular";
+  const std::vector<double> alpha = {
+      -180.0, -90.0, -12.0, -std::sqrt(2.0), 0.0, std::numbers::e, 10.0, 15.5, 90.0, 170.0};
+  for (airloads::CoefficientTable* c : {&t.cl, &t.cd, &t.cm}) {
+    c->alpha_deg = alpha;
+    c->mach = {0.0, 0.35, 0.7};
+    for (std::size_t i = 0; i < alpha.size(); ++i) {
+      for (std::size_t j = 0; j < c->mach.size(); ++j)
+        c->values.push_back(std::sin(0.1 * alpha[i] + static_cast<double>(j)) +
+                            (c == &t.cd ? 1.0 : 0.0));
+    }
+  }
+  const AirfoilLookup lookup(t);
+  EXPECT_FALSE(lookup.uniform_alpha());
+  EXPECT_TRUE(lookup.uniform_mach());  // 0, 0.35, 0.7: step 0.35
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<double> a_rad(-4.0 * pi, 4.0 * pi);  // wraps, and crosses the
+  std::uniform_real_distribution<double> m(-0.2, 1.0);                // 170 .. 180 seam
+  for (int i = 0; i < 20000; ++i) {
+    const double a = a_rad(rng), mach = m(rng);
+    const airloads::AirfoilCoefficients expected = t.coefficients(a, mach);
+    const airloads::AirfoilCoefficients got = lookup.coefficients(a, mach);
+    ASSERT_NEAR(got.cl, expected.cl, 2e-15) << a << " " << mach;
+    ASSERT_NEAR(got.cd, expected.cd, 2e-15) << a << " " << mach;
+    ASSERT_NEAR(got.cm, expected.cm, 2e-15) << a << " " << mach;
+  }
 }
 
 TEST(BladeElements, UniformAndCosineBoundaries) {
