@@ -125,6 +125,10 @@ constexpr std::array<EnumName<FvConvection>, 3> fv_convections{{
     {"upwind", FvConvection::upwind},
     {"central", FvConvection::central},
 }};
+constexpr std::array<EnumName<FvBodyType>, 2> fv_body_types{{
+    {"sphere", FvBodyType::sphere},
+    {"box", FvBodyType::box},
+}};
 constexpr std::array<EnumName<CouplingMode>, 2> coupling_modes{{
     {"delta-airloads", CouplingMode::delta_airloads},
     {"inflow", CouplingMode::inflow},
@@ -871,6 +875,48 @@ CfdLoadSettings read_cfd_load(std::optional<JsonObjectReader> in, std::size_t ro
   return s;
 }
 
+// Solid bodies of the finite-volume solver. Whether a body blocks any cell depends on the grid,
+// which the solver builds: it reports a body that blocks none under the same pointer.
+std::vector<FvBody> read_fv_bodies(JsonObjectReader& fv) {
+  std::vector<FvBody> bodies;
+  std::vector<JsonObjectReader> entries = fv.optional_objects(
+      "bodies", ArrayLength::at_least(1),
+      "solid bodies (blocked cells with no-slip faces): a hub sphere, a fuselage box");
+  constexpr std::array<char, 3> axes{'x', 'y', 'z'};
+  for (JsonObjectReader& in : entries) {
+    FvBody body;
+    body.type = in.required_enum("type", names(fv_body_types), "body shape");
+    if (body.type == FvBodyType::sphere) {
+      for (std::string_view key : {"lower_m", "upper_m"})
+        in.forbid(key, "it is a corner of a \"box\" (type is \"sphere\")");
+      body.centre_m = vector3(in.required_numbers("centre_m", ArrayLength::exactly(3), Range::any(),
+                                                  "m", "sphere: centre in the case frame"));
+      body.radius_m =
+          in.required_number("radius_m", Range::greater_than(0.0), "m", "sphere: radius");
+    } else {
+      for (std::string_view key : {"centre_m", "radius_m"})
+        in.forbid(key, "it belongs to a \"sphere\" (type is \"box\")");
+      body.lower_m =
+          vector3(in.required_numbers("lower_m", ArrayLength::exactly(3), Range::any(), "m",
+                                      "box: corner of least x, y, z in the case frame"));
+      body.upper_m =
+          vector3(in.required_numbers("upper_m", ArrayLength::exactly(3), Range::any(), "m",
+                                      "box: corner of greatest x, y, z in the case frame"));
+      for (std::size_t a = 0; a < 3; ++a) {
+        const auto axis = static_cast<Eigen::Index>(a);
+        if (!(body.upper_m(axis) > body.lower_m(axis)))
+          in.fail_at_element("upper_m", a,
+                             "a number > " + round_trip_text(body.lower_m(axis)) +
+                                 " (m), lower_m's " + std::string(1, axes[a]) +
+                                 ": a box extends from lower_m up to upper_m along every axis");
+      }
+    }
+    in.finish();
+    bodies.push_back(body);
+  }
+  return bodies;
+}
+
 FvSettings read_fv(JsonObjectReader in) {
   FvSettings s;
   s.cells_per_radius = static_cast<int>(in.optional_integer(
@@ -910,6 +956,7 @@ FvSettings read_fv(JsonObjectReader in) {
                          "Smagorinsky constant of the eddy-viscosity option (0: laminar)");
   s.boundaries = in.optional_enum("boundaries", LbmBoundaries::free_air, names(lbm_boundaries),
                                   "box faces: free air, or wind-tunnel walls parallel to the wind");
+  s.bodies = read_fv_bodies(in);
   in.finish();
   return s;
 }
@@ -1199,6 +1246,9 @@ std::string_view to_string(PressureVelocityCoupling v) {
 }
 std::string_view to_string(FvConvection v) {
   return name_in(fv_convections, v);
+}
+std::string_view to_string(FvBodyType v) {
+  return name_in(fv_body_types, v);
 }
 std::string_view to_string(CouplingMode v) {
   return name_in(coupling_modes, v);

@@ -277,6 +277,18 @@ struct LbmSettings {
   int threads = 0;                      // OpenMP threads; 0: the OpenMP default
 };
 
+// A solid body in the finite-volume domain (fv::SolidBody, blocked cells with no-slip faces):
+// a sphere for a hub, an axis-aligned box for a fuselage or a tunnel insert. Case frame, metres.
+enum class FvBodyType { sphere, box };
+
+struct FvBody {
+  FvBodyType type = FvBodyType::sphere;
+  Eigen::Vector3d centre_m = Eigen::Vector3d::Zero();  // sphere
+  double radius_m = 0.0;                               // sphere, > 0
+  Eigen::Vector3d lower_m = Eigen::Vector3d::Zero();   // box: the corner of least x, y, z
+  Eigen::Vector3d upper_m = Eigen::Vector3d::Zero();   // box: > lower_m along every axis
+};
+
 struct FvSettings {
   int cells_per_radius = 16;  // at the disk
   Eigen::Vector3d domain_R{10.0, 10.0, 20.0};
@@ -297,6 +309,9 @@ struct FvSettings {
   FvConvection convection = FvConvection::tvd;
   double smagorinsky_constant = 0.0;                   // 0: laminar
   LbmBoundaries boundaries = LbmBoundaries::free_air;  // the same box-face choices as the LBM
+  // Each must contain at least one cell centre, which the FV solver checks when it builds its
+  // grid (naming /cfd/fv/bodies/N).
+  std::vector<FvBody> bodies;
 };
 
 struct FileAdapterSettings {
@@ -405,6 +420,7 @@ std::string_view to_string(LbmBoundaries);
 std::string_view to_string(CfdLoadMode);
 std::string_view to_string(PressureVelocityCoupling);
 std::string_view to_string(FvConvection);
+std::string_view to_string(FvBodyType);
 std::string_view to_string(CouplingMode);
 std::string_view to_string(AccelerationMethod);
 

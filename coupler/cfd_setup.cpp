@@ -184,6 +184,16 @@ adapters::FvAdapterSettings fv_adapter_settings(const Case& c, fv::DiskLoadMode 
       break;
   }
   f.boundaries = solver_boundaries<fv::DomainBoundaries>(s.boundaries);
+  // Both are in the case frame and metres; the solver names a body that blocks no cell of its
+  // grid by its case pointer.
+  for (const FvBody& b : s.bodies) {
+    if (b.type == FvBodyType::sphere)
+      f.bodies.emplace_back(fv::SolidSphere{b.centre_m, b.radius_m});
+    else
+      f.bodies.emplace_back(fv::SolidBox{b.lower_m, b.upper_m});
+  }
+  f.bodies_file = c.file.string();
+  f.bodies_location = "/cfd/fv/bodies";
   return out;
 }
 

@@ -220,7 +220,8 @@ ActuatorDiskFlow::ActuatorDiskFlow(const DiskFlowSettings& settings,
   fs.momentum_sweeps = settings_.momentum_sweeps;
   fs.pressure_tolerance = settings_.pressure_tolerance;
   fs.divergence_speed_m_s = 50.0 * reference_velocity_m_s_;
-  SolidMask solid = solid_mask(grid, settings_.bodies, "DiskFlowSettings::bodies");
+  SolidMask solid =
+      solid_mask(grid, settings_.bodies, settings_.bodies_location, settings_.bodies_file);
   solver_ = std::make_unique<FlowSolver>(std::move(grid), fs, boundaries, std::move(solid));
   solver_->initialise(settings_.boundaries == DomainBoundaries::free_air || main_axis != 2 ? wind
                                                                                            : wind);

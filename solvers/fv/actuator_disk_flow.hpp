@@ -94,6 +94,11 @@ struct DiskFlowSettings {
   // a disk that fall on blocked faces are dropped and the rest renormalised, so the applied
   // thrust stays the integrated load. Each body must contain at least one cell centre.
   std::vector<SolidBody> bodies;
+  // Where the bodies were given, for the error about a body that blocks no cell (known only
+  // once the grid is built): the input file and the location of the array, a JSON pointer such
+  // as "/cfd/fv/bodies" (body n is then named ".../n"). Empty file: in-memory settings.
+  std::string bodies_file;
+  std::string bodies_location = "DiskFlowSettings::bodies";
   // Steady when (a) the largest scaled flow residual is below steady_tolerance and (b) the
   // inflow maps changed by less than disk_steady_tolerance (max |d lambda| / max |lambda|) over
   // the last steady_window iterations (and, in blade-element mode, the loads as well): the disk

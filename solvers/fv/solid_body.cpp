@@ -49,20 +49,22 @@ std::string describe(const SolidBody& body) {
 }
 
 SolidMask solid_mask(const Grid& grid, const std::vector<SolidBody>& bodies,
-                     const std::string& location) {
+                     const std::string& location, const std::string& file) {
   if (bodies.empty()) {
     return {};
   }
   SolidMask mask(grid.cells(), 0);
   for (std::size_t n = 0; n < bodies.size(); ++n) {
     const SolidBody& body = bodies[n];
-    const std::string where = location + "[" + std::to_string(n) + "]";
+    const std::string index = std::to_string(n);
+    const std::string where =
+        location.starts_with('/') ? location + "/" + index : location + "[" + index + "]";
     const bool sized = std::visit(
         Overloaded{[](const SolidSphere& s) { return s.radius_m > 0.0; },
                    [](const SolidBox& b) { return (b.upper_m.array() > b.lower_m.array()).all(); }},
         body);
     if (!sized) {
-      throw FvInputError("", where, describe(body),
+      throw FvInputError(file, where, describe(body),
                          "a sphere with radius > 0 or a box with upper > lower along every axis");
     }
     std::size_t blocked = 0;
@@ -80,7 +82,7 @@ SolidMask solid_mask(const Grid& grid, const std::vector<SolidBody>& bodies,
       }
     }
     if (blocked == 0) {
-      throw FvInputError("", where, describe(body),
+      throw FvInputError(file, where, describe(body),
                          "a body that contains at least one cell centre of " + grid.describe() +
                              " (larger than the cells there, inside the domain)");
     }

@@ -33,9 +33,11 @@ bool contains(const SolidBody& body, const Eigen::Vector3d& point_m);
 std::string describe(const SolidBody& body);
 
 // The blocked cells of `bodies` on `grid` (x fastest; empty when there are no bodies). Throws
-// FvInputError naming `location`[n] for a body with a non-positive size, or one that blocks no
-// cell (smaller than the grid resolves, or outside the domain).
+// FvInputError naming `file` and body n for a body with a non-positive size, or one that blocks
+// no cell (smaller than the grid resolves, or outside the domain). Body n is `location`/n when
+// `location` is a JSON pointer (starts with '/', e.g. "/cfd/fv/bodies/1"), `location`[n]
+// otherwise ("bodies[1]").
 SolidMask solid_mask(const Grid& grid, const std::vector<SolidBody>& bodies,
-                     const std::string& location = "bodies");
+                     const std::string& location = "bodies", const std::string& file = "");
 
 }  // namespace rotorcouple::fv

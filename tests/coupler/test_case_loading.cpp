@@ -193,6 +193,15 @@ TEST(CaseLoading, FullCaseReadsEveryOption) {
   EXPECT_EQ(c.cfd.file->exchange_dir, data_dir / "cases/exchange");
   EXPECT_EQ(c.cfd.lbm->precision, Precision::single_precision);
   EXPECT_EQ(c.cfd.fv->pressure_velocity, PressureVelocityCoupling::simple);
+  ASSERT_EQ(c.cfd.fv->bodies.size(), 2u);
+  const FvBody& hub = c.cfd.fv->bodies[0];
+  EXPECT_EQ(hub.type, FvBodyType::sphere);
+  EXPECT_EQ(hub.centre_m, Eigen::Vector3d(-3.0, 0.0, 0.5));
+  EXPECT_EQ(hub.radius_m, 0.4);
+  const FvBody& fuselage = c.cfd.fv->bodies[1];
+  EXPECT_EQ(fuselage.type, FvBodyType::box);
+  EXPECT_EQ(fuselage.lower_m, Eigen::Vector3d(-5.0, -1.0, -1.5));
+  EXPECT_EQ(fuselage.upper_m, Eigen::Vector3d(4.0, 1.0, 0.0));
   EXPECT_EQ(c.coupling.acceleration.reused_cycles, 2);
   EXPECT_DOUBLE_EQ(c.coupling.acceleration.filter_limit, 1e-3);
   EXPECT_DOUBLE_EQ(c.coupling.controls_tolerance_rad, 0.02 * rad_per_deg);
@@ -415,6 +424,47 @@ TEST(CaseErrors, CrossSectionRules) {
                "/comprehensive", "{\"inflow\":\"external\"}",
                "an inflow model other than \"external\", or coupling mode \"inflow\" (the "
                "external inflow map comes from the CFD through inflow coupling)");
+}
+
+TEST(CaseErrors, FvBodiesAreCheckedShapeByShape) {
+  // full.json: bodies/0 a sphere, bodies/1 a box [-5, -1, -1.5] .. [4, 1, 0] m.
+  expect_error(case_error(modified(full_case, "/cfd/fv/bodies/1/type", "cylinder"), full_case),
+               "/cfd/fv/bodies/1/type", "\"cylinder\"", "one of \"sphere\", \"box\"");
+  expect_error(case_error(modified(full_case, "/cfd/fv/bodies/0/type", 1), full_case),
+               "/cfd/fv/bodies/0/type", "1", "one of \"sphere\", \"box\"");
+  expect_error(case_error(modified(full_case, "/cfd/fv/bodies/0/radius_m", 0.0), full_case),
+               "/cfd/fv/bodies/0/radius_m", "0.0", "a number > 0 (m)");
+  expect_error(case_error(modified(full_case, "/cfd/fv/bodies/0/radius_m", -0.4), full_case),
+               "/cfd/fv/bodies/0/radius_m", "-0.4", "a number > 0 (m)");
+  expect_error(case_error(without(full_case, "/cfd/fv/bodies/0/radius_m"), full_case),
+               "/cfd/fv/bodies/0/radius_m", "no value (the key is missing)", "a number > 0 (m)");
+  // A box with no extent along z (upper = lower), or inverted along y.
+  expect_error(
+      case_error(modified(full_case, "/cfd/fv/bodies/1/upper_m", {4.0, 1.0, -1.5}), full_case),
+      "/cfd/fv/bodies/1/upper_m/2", "-1.5",
+      "a number > -1.5 (m), lower_m's z: a box extends from lower_m up to upper_m along every "
+      "axis");
+  expect_error(
+      case_error(modified(full_case, "/cfd/fv/bodies/1/upper_m", {4.0, -2.0, 0.0}), full_case),
+      "/cfd/fv/bodies/1/upper_m/1", "-2.0",
+      "a number > -1 (m), lower_m's y: a box extends from lower_m up to upper_m along every "
+      "axis");
+  // The other shape's keys, and a wrong array length.
+  expect_error(case_error(modified(full_case, "/cfd/fv/bodies/1/radius_m", 0.4), full_case),
+               "/cfd/fv/bodies/1/radius_m", "0.4",
+               "no \"radius_m\" key here: it belongs to a \"sphere\" (type is \"box\")");
+  expect_error(
+      case_error(modified(full_case, "/cfd/fv/bodies/0/upper_m", {1.0, 1.0, 1.0}), full_case),
+      "/cfd/fv/bodies/0/upper_m", "[1.0,1.0,1.0]",
+      "no \"upper_m\" key here: it is a corner of a \"box\" (type is \"sphere\")");
+  expect_error(case_error(modified(full_case, "/cfd/fv/bodies/0/centre_m", {-3.0, 0.0}), full_case),
+               "/cfd/fv/bodies/0/centre_m", "[-3.0,0.0]", "an array of exactly 3 numbers (m)");
+  expect_error(
+      case_error(modified(full_case, "/cfd/fv/bodies/0/center_m", {0.0, 0.0, 0.0}), full_case),
+      "/cfd/fv/bodies/0/center_m", "unknown key \"center_m\"",
+      "a known key; did you mean \"centre_m\"?");
+  expect_error(case_error(modified(full_case, "/cfd/fv/bodies", json::array()), full_case),
+               "/cfd/fv/bodies", "[]", "an array of at least 1 objects");
 }
 
 TEST(CaseErrors, UnreadableFile) {

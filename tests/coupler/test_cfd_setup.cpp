@@ -5,10 +5,12 @@
 #include <cmath>
 #include <numbers>
 #include <string>
+#include <variant>
 
 #include "airloads/angle_units.hpp"
 #include "coupler/cfd_setup.hpp"
 #include "coupler/comprehensive_setup.hpp"
+#include "solvers/fv/fv_error.hpp"
 #include "tests/coupler/coupler_test_support.hpp"
 
 using namespace rotorcouple;
@@ -200,6 +202,73 @@ TEST(CfdSetup, FvAdapterSettingsCarryTheSolverKeys) {
     FAIL() << "an unknown convection scheme was accepted";
   } catch (const CaseError& e) {
     EXPECT_EQ(e.location(), "/cfd/fv/convection");
+  }
+}
+
+TEST(CfdSetup, FvBodiesReachTheSolverAndABodyThatBlocksNoCellIsNamedByItsCasePointer) {
+  // A hub sphere at the hub (0, 0, 0) and a fuselage box below the disk, case frame, metres.
+  const std::string fv_block = R"({"solver": "fv", "fv": {"cells_per_radius": 4,
+      "domain_R": [4, 4, 6], "bodies": [
+        {"type": "sphere", "centre_m": [0.0, 0.0, 0.0], "radius_m": 0.3},
+        {"type": "box", "lower_m": [-1.2, -0.25, -0.9], "upper_m": [1.2, 0.25, -0.3]}]}})";
+  const Case c = parse(case_text("cosine", fv_block));
+  const fv::DiskFlowSettings f = fv_adapter_settings(c, fv::DiskLoadMode::blade_element).flow;
+  ASSERT_EQ(f.bodies.size(), 2u);
+  const auto* sphere = std::get_if<fv::SolidSphere>(&f.bodies[0]);
+  ASSERT_NE(sphere, nullptr);
+  EXPECT_EQ(sphere->centre_m, Eigen::Vector3d(0.0, 0.0, 0.0));
+  EXPECT_EQ(sphere->radius_m, 0.3);
+  const auto* box = std::get_if<fv::SolidBox>(&f.bodies[1]);
+  ASSERT_NE(box, nullptr);
+  EXPECT_EQ(box->lower_m, Eigen::Vector3d(-1.2, -0.25, -0.9));
+  EXPECT_EQ(box->upper_m, Eigen::Vector3d(1.2, 0.25, -0.3));
+  EXPECT_EQ(f.bodies_file, setup_case_path.string());
+  EXPECT_EQ(f.bodies_location, "/cfd/fv/bodies");
+
+  // The solver blocks exactly the cells whose centres lie inside a body as the case states it
+  // (h = R/4 = 0.286 m with a face on the hub: the sphere of 0.3 m holds the 8 cells around the
+  // hub, whose centres are 0.247 m from it).
+  const std::vector<airloads::RotorGeometry> rotors{c.rotors[0].geometry};
+  const airloads::FlowConditions flow = flow_conditions(c, c.flight.disk_angle_rad);
+  const fv::ActuatorDiskFlow solid(f, flow, rotors, {300.0});
+  const fv::Grid& grid = solid.grid();
+  const fv::SolidMask& mask = solid.solver().solid();
+  ASSERT_EQ(mask.size(), grid.cells());
+  std::size_t in_sphere = 0;
+  std::size_t in_box = 0;
+  std::size_t cell = 0;
+  for (int k = 0; k < grid.n(2); ++k) {
+    for (int j = 0; j < grid.n(1); ++j) {
+      for (int i = 0; i < grid.n(0); ++i, ++cell) {
+        const Eigen::Vector3d x = grid.centre(i, j, k);
+        const bool sphere_cell = x.norm() <= 0.3;
+        const bool box_cell =
+            std::abs(x.x()) <= 1.2 && std::abs(x.y()) <= 0.25 && x.z() >= -0.9 && x.z() <= -0.3;
+        in_sphere += sphere_cell ? 1 : 0;
+        in_box += box_cell ? 1 : 0;
+        EXPECT_EQ(mask[cell] != 0, sphere_cell || box_cell) << i << " " << j << " " << k;
+      }
+    }
+  }
+  EXPECT_EQ(in_sphere, 8u);
+  EXPECT_GT(in_box, 0u);
+
+  // A box moved out of the domain blocks no cell: known only once the grid exists, and reported
+  // as the case's /cfd/fv/bodies/1 in the case file (what `rotorcouple cfd` and `run` print).
+  std::string outside = fv_block;
+  outside.replace(outside.find("[-1.2, -0.25, -0.9]"), 19, "[40.0, -0.25, -0.9]");
+  outside.replace(outside.find("[1.2, 0.25, -0.3]"), 17, "[41.0, 0.25, -0.3]");
+  const fv::DiskFlowSettings lost =
+      fv_adapter_settings(parse(case_text("cosine", outside)), fv::DiskLoadMode::blade_element)
+          .flow;
+  try {
+    const fv::ActuatorDiskFlow flow_with_lost_body(lost, flow, rotors, {300.0});
+    FAIL() << "a body outside the domain was accepted";
+  } catch (const fv::FvInputError& e) {
+    EXPECT_EQ(e.file(), setup_case_path.string());
+    EXPECT_EQ(e.location(), "/cfd/fv/bodies/1");
+    EXPECT_EQ(e.value(), "box (40, -0.25, -0.9) .. (41, 0.25, -0.3) m");
+    EXPECT_NE(e.expected().find("at least one cell centre"), std::string::npos) << e.what();
   }
 }
 

@@ -89,10 +89,11 @@ TEST(FvBladeElementHover, CaradonnaTung8DegAgainstBemt) {
   const double T_estimate = measured_CT * rho * pi * g.radius_m * g.radius_m * tip * tip;
 
   // The default 10 cells/R with the cross-check's growth 1.25 (137,052 cells) and the default
-  // Re 100 on v_h of the estimate. The swirling blade-element wake (the disk also applies the
-  // torque) converges less far than the uniform disk's: the continuity residual levels off at
-  // 1.2e-3 (measured to 460 iterations; Re 50 converges to 1e-3 in 97), while CT is already
-  // constant to 1e-5 from iteration 115 (2e-3) to 460. So steady at 2e-3.
+  // Re 100 on v_h of the estimate. The wake of the radially varying blade-element thrust
+  // converges less far than the uniform disk's (not because of the swirl or the load updates:
+  // docs/fv.md "Known limits"): the continuity residual levels off at 1.2e-3 (measured to 460
+  // iterations; Re 50 converges to 1e-3 in 97), while CT is already constant to 1e-5 from
+  // iteration 115 (2e-3) to 460. So steady at 2e-3.
   DiskFlowSettings s;
   s.cells_per_radius = 10;
   s.growth_ratio = 1.25;
