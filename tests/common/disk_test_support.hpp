@@ -7,6 +7,7 @@
 #include <numbers>
 #include <string>
 
+#include "airloads/actuator_disk.hpp"
 #include "airloads/rotor_disk.hpp"
 
 namespace rotorcouple::test {
@@ -114,6 +115,32 @@ double area_mean_inflow_ratio(const Flow& flow, const airloads::RotorGeometry& g
     }
   }
   return sum / weight / tip_speed_m_s;
+}
+
+// Blade-element momentum theory in hover: per station the annulus momentum balance
+// p_z(r) = 2 rho v(r)^2 (Leishman, "Principles of Helicopter Aerodynamics", 2nd ed., §3.4)
+// solved for the induced velocity v by bisection, with the blade-element load of the same
+// BladeElementDisk the CFD uses. Returns CT.
+inline double bemt_thrust_coefficient(const airloads::RotorDiskState& st,
+                                      const airloads::AtmosphereState& atm) {
+  const airloads::BladeElementDisk be(st, atm);
+  const airloads::DiskGrid& grid = st.grid;
+  const double tip = st.tip_speed_m_s();
+  const double rho = atm.density_kg_m3;
+  airloads::DiskLoad load = airloads::DiskLoad::zeros(grid);
+  for (std::size_t i = 0; i < grid.n_r(); ++i) {
+    double lo = 0.0, hi = 0.3 * tip;
+    for (int it = 0; it < 60; ++it) {
+      const double v = 0.5 * (lo + hi);
+      const double pz = be.evaluate(i, 0, Eigen::Vector3d(0.0, 0.0, -v)).thrust_Pa;
+      (pz > 2.0 * rho * v * v ? lo : hi) = v;
+    }
+    load.thrust_Pa.row(static_cast<Eigen::Index>(i))
+        .setConstant(be.evaluate(i, 0, Eigen::Vector3d(0.0, 0.0, -0.5 * (lo + hi))).thrust_Pa);
+  }
+  const double radius = st.geometry.radius_m;
+  return airloads::integrate(load, radius).thrust_N /
+         (rho * std::numbers::pi * radius * radius * tip * tip);
 }
 
 inline airloads::FlowConditions sea_level(

@@ -17,32 +17,6 @@
 namespace rotorcouple::fv {
 namespace {
 
-// Blade-element momentum theory in hover: per station the annulus momentum balance
-// p_z(r) = 2 rho v(r)^2 (Leishman, "Principles of Helicopter Aerodynamics", 2nd ed., §3.4)
-// solved for the induced velocity v by bisection, with the blade-element load of the same
-// BladeElementDisk the CFD uses. Returns CT.
-double bemt_thrust_coefficient(const airloads::RotorDiskState& st,
-                               const airloads::AtmosphereState& atm) {
-  const airloads::BladeElementDisk be(st, atm);
-  const airloads::DiskGrid& grid = st.grid;
-  const double tip = st.tip_speed_m_s();
-  const double rho = atm.density_kg_m3;
-  airloads::DiskLoad load = airloads::DiskLoad::zeros(grid);
-  for (std::size_t i = 0; i < grid.n_r(); ++i) {
-    double lo = 0.0, hi = 0.3 * tip;
-    for (int it = 0; it < 60; ++it) {
-      const double v = 0.5 * (lo + hi);
-      const double pz = be.evaluate(i, 0, Eigen::Vector3d(0.0, 0.0, -v)).thrust_Pa;
-      (pz > 2.0 * rho * v * v ? lo : hi) = v;
-    }
-    load.thrust_Pa.row(static_cast<Eigen::Index>(i))
-        .setConstant(be.evaluate(i, 0, Eigen::Vector3d(0.0, 0.0, -0.5 * (lo + hi))).thrust_Pa);
-  }
-  const double radius = st.geometry.radius_m;
-  return airloads::integrate(load, radius).thrust_N /
-         (rho * std::numbers::pi * radius * radius * tip * tip);
-}
-
 // Flux of angular momentum about the hub's z axis down through the horizontal plane z (hub at
 // the origin, thrust up): rho int (-w) (x v - y u) dA over the circle of radius r_max (midpoint
 // rule on 300 rings x 128 azimuths, trilinear velocity).
@@ -105,7 +79,7 @@ TEST(FvBladeElementHover, CaradonnaTung8DegAgainstBemt) {
   RecordProperty("message", run.message);
   ASSERT_TRUE(run.converged) << run.message;
   const double CT = run.rotors[0].CT;
-  const double CT_bemt = bemt_thrust_coefficient(st, c.atmosphere);
+  const double CT_bemt = test::bemt_thrust_coefficient(st, c.atmosphere);
   RecordProperty("CT", std::to_string(CT));
   RecordProperty("CT_bemt", std::to_string(CT_bemt));
   RecordProperty("CT_over_measured", std::to_string(CT / measured_CT));

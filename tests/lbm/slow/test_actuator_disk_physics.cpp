@@ -208,22 +208,8 @@ TEST(ActuatorDiskPhysics, BladeElementCaradonnaTungHover8Deg) {
   ASSERT_TRUE(run.converged) << run.message;
   const double CT = run.rotors[0].CT;
   // Reference: blade-element momentum theory with the same tables, tip loss, pitch and precone
-  // (annulus momentum balance in hover, p_z(r) = 2 rho v(r)^2, Leishman 2006 §3.4, solved per
-  // station by bisection).
-  const airloads::BladeElementDisk be(st, c.atmosphere);
-  airloads::DiskLoad bemt = airloads::DiskLoad::zeros(grid);
-  for (std::size_t i = 0; i < grid.n_r(); ++i) {
-    double lo = 0.0, hi = 0.3 * tip;
-    for (int it = 0; it < 60; ++it) {
-      const double v = 0.5 * (lo + hi);
-      const double pz = be.evaluate(i, 0, Eigen::Vector3d(0.0, 0.0, -v)).thrust_Pa;
-      (pz > 2.0 * c.atmosphere.density_kg_m3 * v * v ? lo : hi) = v;
-    }
-    bemt.thrust_Pa.row(static_cast<Eigen::Index>(i))
-        .setConstant(be.evaluate(i, 0, Eigen::Vector3d(0.0, 0.0, -0.5 * (lo + hi))).thrust_Pa);
-  }
-  const double CT_bemt = airloads::integrate(bemt, g.radius_m).thrust_N /
-                         (c.atmosphere.density_kg_m3 * pi * g.radius_m * g.radius_m * tip * tip);
+  // (test::bemt_thrust_coefficient: annulus momentum balance in hover, Leishman 2006 §3.4).
+  const double CT_bemt = test::bemt_thrust_coefficient(st, c.atmosphere);
   std::printf(
       "  CT = %.5f (measured 0.00459: %+.1f %%; BEMT with the same tables %.5f: %+.1f %%), "
       "torque %.2f N m, mean inflow %.4f\n",
