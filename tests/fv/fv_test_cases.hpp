@@ -2,6 +2,7 @@
 // Small flows with exact solutions for the finite-volume solver tests.
 
 #include <Eigen/Core>
+#include <array>
 #include <cmath>
 #include <numbers>
 
@@ -116,6 +117,25 @@ inline ManufacturedError solve_manufactured(int n, bool stretched, ConvectionSch
     }
   }
   return {std::sqrt(sum / volume), solver.iterations(), last.max()};
+}
+
+// Box faces of a plane channel along x between no-slip walls at z = 0 and z = H: open in x
+// (pressure outlets at equal pressure, so only a body force drives the flow), slip walls in y.
+inline std::array<Boundary, 6> channel_boundaries() {
+  std::array<Boundary, 6> b;
+  b[0].type = b[1].type = BoundaryType::pressure_outlet;
+  b[2].type = b[3].type = BoundaryType::slip_wall;
+  b[4].type = b[5].type = BoundaryType::no_slip_wall;
+  return b;
+}
+
+// The same body force per volume at every node of velocity component c.
+inline void set_uniform_body_force(FlowSolver& solver, int c, double force_N_m3) {
+  const auto nodes = solver.nodes(c);
+  for (int k = 0; k < nodes[2]; ++k)
+    for (int j = 0; j < nodes[1]; ++j)
+      for (int i = 0; i < nodes[0]; ++i)
+        solver.body_force(c, i, j, k) = force_N_m3;
 }
 
 }  // namespace rotorcouple::fv::testing

@@ -32,19 +32,9 @@ TEST(FvExactSolutions, PoiseuilleChannelWithBodyForce) {
   settings.density_kg_m3 = rho;
   settings.kinematic_viscosity_m2_s = nu;
   settings.momentum_sweeps = 4;
-  std::array<Boundary, 6> b;
-  b[0].type = b[1].type = BoundaryType::pressure_outlet;
-  b[2].type = b[3].type = BoundaryType::slip_wall;
-  b[4].type = b[5].type = BoundaryType::no_slip_wall;
-  FlowSolver solver(grid, settings, b);
+  FlowSolver solver(grid, settings, testing::channel_boundaries());
+  testing::set_uniform_body_force(solver, 0, rho * g);
   const auto nodes = solver.nodes(0);
-  for (int k = 0; k < nodes[2]; ++k) {
-    for (int j = 0; j < nodes[1]; ++j) {
-      for (int i = 0; i < nodes[0]; ++i) {
-        solver.body_force(0, i, j, k) = rho * g;
-      }
-    }
-  }
   const Residuals last = solver.run(20000, 1e-12);
   RecordProperty("iterations", std::to_string(solver.iterations()));
   ASSERT_LT(last.max(), 1e-12) << "after " << solver.iterations() << " iterations";

@@ -7,6 +7,7 @@
 #include <cmath>
 #include <string>
 
+#include "fv_test_cases.hpp"
 #include "solvers/fv/flow_solver.hpp"
 
 namespace rotorcouple::fv {
@@ -71,19 +72,9 @@ SmagorinskyError solve_mixing_length_channel(const MixingLengthChannel& ch, int 
   settings.convection = ConvectionScheme::upwind;
   settings.momentum_relaxation = 0.95;
   settings.momentum_sweeps = 8;
-  std::array<Boundary, 6> b;
-  b[0].type = b[1].type = BoundaryType::pressure_outlet;
-  b[2].type = b[3].type = BoundaryType::slip_wall;
-  b[4].type = b[5].type = BoundaryType::no_slip_wall;
-  FlowSolver solver(grid, settings, b);
+  FlowSolver solver(grid, settings, testing::channel_boundaries());
+  testing::set_uniform_body_force(solver, 0, ch.g_m_s2);
   const auto nodes = solver.nodes(0);
-  for (int k = 0; k < nodes[2]; ++k) {
-    for (int j = 0; j < nodes[1]; ++j) {
-      for (int i = 0; i < nodes[0]; ++i) {
-        solver.body_force(0, i, j, k) = ch.g_m_s2;
-      }
-    }
-  }
   const Residuals last = solver.run(20000, 1e-9);
   SmagorinskyError e;
   e.residual = last.max();
