@@ -13,39 +13,7 @@
 namespace rotorcouple::comprehensive {
 namespace {
 
-constexpr double full_turn_deg = 360.0;
 constexpr std::size_t max_bins = 8192;
-
-// Bracket [i0, i1] and weight t of i1 for alpha (deg) on nodes that wrap periodically over a
-// full turn, exactly as airloads/airfoil_table.cpp: outside [first, last] alpha is moved by whole
-// turns into [first, first + 360); beyond `last` the segment from `last` to `first` + 360 closes
-// the turn.
-struct Bracket {
-  std::size_t i0 = 0, i1 = 0;
-  double t = 0.0;
-};
-
-Bracket alpha_bracket(const NodeGrid& grid, double alpha_deg) {
-  const std::vector<double>& nodes = grid.nodes();
-  const double first = nodes.front();
-  const double last = nodes.back();
-  double a = alpha_deg;
-  if (a < first || a > last) a = first + wrap_full_turn_deg(a - first);
-  if (a <= last) {
-    const std::size_t i = grid.lower(a);
-    return {i, i + 1, (a - nodes[i]) * grid.inverse_width(i)};
-  }
-  return {nodes.size() - 1, 0, (a - last) / (first + full_turn_deg - last)};
-}
-
-// Bracket of a Mach number, clamped to the nodes (a single node: constant in Mach).
-Bracket mach_bracket(const NodeGrid& grid, double mach) {
-  const std::vector<double>& nodes = grid.nodes();
-  if (nodes.size() < 2) return {};
-  const double m = std::clamp(mach, nodes.front(), nodes.back());
-  const std::size_t i = grid.lower(m);
-  return {i, i + 1, (m - nodes[i]) * grid.inverse_width(i)};
-}
 
 std::vector<double> sorted_union(std::initializer_list<const std::vector<double>*> lists) {
   std::vector<double> out;

@@ -78,6 +78,37 @@ class NodeGrid {
   bool uniform_ = false;
 };
 
+// Bracket [i0, i1] of a look-up and the weight t of node i1.
+struct Bracket {
+  std::size_t i0 = 0, i1 = 0;
+  double t = 0.0;
+};
+
+// Bracket of alpha (deg) on nodes that wrap periodically over a full turn, exactly as
+// airloads/airfoil_table.cpp: outside [first, last] alpha is moved by whole turns into
+// [first, first + 360); beyond `last` the segment from `last` to first + 360 closes the turn.
+inline Bracket alpha_bracket(const NodeGrid& grid, double alpha_deg) noexcept {
+  const std::vector<double>& nodes = grid.nodes();
+  const double first = nodes.front();
+  const double last = nodes.back();
+  double a = alpha_deg;
+  if (a < first || a > last) a = first + wrap_full_turn_deg(a - first);
+  if (a <= last) {
+    const std::size_t i = grid.lower(a);
+    return {i, i + 1, (a - nodes[i]) * grid.inverse_width(i)};
+  }
+  return {nodes.size() - 1, 0, (a - last) / (first + 360.0 - last)};
+}
+
+// Bracket of a Mach number, clamped to the nodes (a single node: constant in Mach).
+inline Bracket mach_bracket(const NodeGrid& grid, double mach) noexcept {
+  const std::vector<double>& nodes = grid.nodes();
+  if (nodes.size() < 2) return {};
+  const double m = std::clamp(mach, nodes.front(), nodes.back());
+  const std::size_t i = grid.lower(m);
+  return {i, i + 1, (m - nodes[i]) * grid.inverse_width(i)};
+}
+
 // The nodes x_0 + k h, k = 0..K, of the largest step h = (smallest spacing)/j, j = 1..64, on which
 // every node lies (to 1e-9 h), with the given nodes kept bit for bit where they fall; the nodes
 // unchanged if there is none with at most max_nodes nodes.
@@ -105,25 +136,15 @@ class AirfoilLookup {
   airloads::AirfoilCoefficients coefficients(double alpha_rad, double mach) const noexcept {
     constexpr double nan = std::numeric_limits<double>::quiet_NaN();
     if (!std::isfinite(alpha_rad) || std::isnan(mach)) return {nan, nan, nan};
-    std::size_t a0 = 0, a1 = 0;
-    double ta = 0.0;
-    alpha_bracket(alpha_rad * (180.0 / std::numbers::pi), a0, a1, ta);
-    std::size_t m0 = 0, m1 = 0;
-    double tm = 0.0;
-    const std::vector<double>& machs = mach_.nodes();
-    if (machs.size() >= 2) {
-      const double m = std::clamp(mach, machs.front(), machs.back());
-      m0 = mach_.lower(m);
-      m1 = m0 + 1;
-      tm = (m - machs[m0]) * mach_.inverse_width(m0);
-    }
-    const std::size_t n_mach = machs.size();
-    const airloads::AirfoilCoefficients* v0 = values_.data() + a0 * n_mach;
-    const airloads::AirfoilCoefficients* v1 = values_.data() + a1 * n_mach;
+    const Bracket a = alpha_bracket(alpha_, alpha_rad * (180.0 / std::numbers::pi));
+    const Bracket m = mach_bracket(mach_, mach);
+    const std::size_t n_mach = mach_.nodes().size();
+    const airloads::AirfoilCoefficients* v0 = values_.data() + a.i0 * n_mach;
+    const airloads::AirfoilCoefficients* v1 = values_.data() + a.i1 * n_mach;
     const auto blend = [&](double airloads::AirfoilCoefficients::*c) {
-      const double at_col0 = (1.0 - ta) * v0[m0].*c + ta * v1[m0].*c;
-      const double at_col1 = (1.0 - ta) * v0[m1].*c + ta * v1[m1].*c;
-      return (1.0 - tm) * at_col0 + tm * at_col1;
+      const double at_col0 = (1.0 - a.t) * v0[m.i0].*c + a.t * v1[m.i0].*c;
+      const double at_col1 = (1.0 - a.t) * v0[m.i1].*c + a.t * v1[m.i1].*c;
+      return (1.0 - m.t) * at_col0 + m.t * at_col1;
     };
     return {blend(&airloads::AirfoilCoefficients::cl), blend(&airloads::AirfoilCoefficients::cd),
             blend(&airloads::AirfoilCoefficients::cm)};
@@ -135,27 +156,6 @@ class AirfoilLookup {
   std::size_t grid_size() const noexcept { return values_.size(); }
 
  private:
-  // Bracket [i0, i1] and weight t of i1 for alpha (deg) on nodes that wrap periodically over a
-  // full turn, exactly as airloads/airfoil_table.cpp: outside [first, last] alpha is moved by
-  // whole turns into [first, first + 360); beyond `last` the segment from `last` to first + 360
-  // closes the turn.
-  void alpha_bracket(double alpha_deg, std::size_t& i0, std::size_t& i1, double& t) const noexcept {
-    const std::vector<double>& nodes = alpha_.nodes();
-    const double first = nodes.front();
-    const double last = nodes.back();
-    double a = alpha_deg;
-    if (a < first || a > last) a = first + wrap_full_turn_deg(a - first);
-    if (a <= last) {
-      i0 = alpha_.lower(a);
-      i1 = i0 + 1;
-      t = (a - nodes[i0]) * alpha_.inverse_width(i0);
-      return;
-    }
-    i0 = nodes.size() - 1;
-    i1 = 0;
-    t = (a - last) / (first + 360.0 - last);
-  }
-
   std::string name_;
   NodeGrid alpha_;                                     // merged alpha nodes (deg), refined
   NodeGrid mach_;                                      // merged Mach nodes, refined
