@@ -141,6 +141,9 @@ class FlowSolver {
   double& body_force(int component, int i, int j, int k) {
     return force_[static_cast<std::size_t>(component)][index(component, i, j, k)];
   }
+  double body_force(int component, int i, int j, int k) const {
+    return force_[static_cast<std::size_t>(component)][index(component, i, j, k)];
+  }
   void clear_body_force();
   // Pressure at cell (i, j, k) (Pa, gauge).
   double pressure_Pa(int i, int j, int k) const {

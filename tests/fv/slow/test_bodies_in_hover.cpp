@@ -33,6 +33,8 @@ struct HoverBodyRun {
   double outboard_inflow_ratio = 0.0;
   std::size_t blocked_cells = 0;
   double max_blocked_speed_m_s = 0.0;  // largest |velocity| on a face of a blocked cell
+  double applied_force_z_N = 0.0;      // body force on the fluid, summed over the node volumes
+  double blocked_force_N = 0.0;        // the part of it on faces of blocked cells
 };
 
 HoverBodyRun run_hover_with_bodies(const std::vector<SolidBody>& bodies) {
@@ -61,10 +63,18 @@ HoverBodyRun run_hover_with_bodies(const std::vector<SolidBody>& bodies) {
     for (int k = 0; k < n[2]; ++k)
       for (int j = 0; j < n[1]; ++j)
         for (int i = 0; i < n[0]; ++i)
-          if (solver.on_blocked_face(c, i, j, k))
+          if (solver.on_blocked_face(c, i, j, k)) {
             out.max_blocked_speed_m_s =
                 std::max(out.max_blocked_speed_m_s, std::abs(solver.velocity(c, i, j, k)));
+            out.blocked_force_N +=
+                std::abs(solver.body_force(c, i, j, k)) * solver.node_volume(c, i, j, k);
+          }
   }
+  const auto nz = solver.nodes(2);
+  for (int k = 0; k < nz[2]; ++k)
+    for (int j = 0; j < nz[1]; ++j)
+      for (int i = 0; i < nz[0]; ++i)
+        out.applied_force_z_N += solver.body_force(2, i, j, k) * solver.node_volume(2, i, j, k);
   return out;
 }
 
@@ -91,9 +101,13 @@ TEST(FvBodiesInHover, HubSphereAndFuselageBoxUnderTheDisk) {
   // No-slip, no penetration: every velocity node on a blocked face holds exactly zero.
   EXPECT_EQ(body.max_blocked_speed_m_s, 0.0);
   // The force nodes on blocked faces (inside the hub sphere) are dropped and the rest
-  // renormalised: the applied thrust is still the integrated load.
-  EXPECT_NEAR(body.run.rotors[0].thrust_N, test::uniform_disk_thrust_N,
-              1e-9 * test::uniform_disk_thrust_N);
+  // renormalised: the force the fluid receives (down, -z, summed over the node volumes of the
+  // solver's body-force field) is still the whole thrust, and none of it sits on a body.
+  const double T = test::uniform_disk_thrust_N;
+  RecordProperty("applied_force_z_N", std::to_string(body.applied_force_z_N));
+  EXPECT_NEAR(body.applied_force_z_N, -T, 1e-9 * T);
+  EXPECT_NEAR(clean.applied_force_z_N, -T, 1e-9 * T);
+  EXPECT_EQ(body.blocked_force_N, 0.0);
   const double change = body.outboard_inflow_ratio / clean.outboard_inflow_ratio - 1.0;
   RecordProperty("outboard_inflow_change", std::to_string(change));
   // A body in the wake raises the pressure below the disk (the wake stagnates on its top) and
