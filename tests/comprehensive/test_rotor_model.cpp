@@ -19,6 +19,15 @@ FlightCondition forward_flight(const UniformRotor& rotor, double mu, double disk
   return f;
 }
 
+// The uniform test rotor with a 0.2 R root cutout and a 5 % flap hinge offset, the rotor of the
+// march and warm-start tests.
+UniformRotor hinged_rotor() {
+  UniformRotor rotor;
+  rotor.root_cutout_r_R = 0.2;
+  rotor.hub.flap_hinge_offset_m = 0.05 * rotor.radius_m;
+  return rotor;
+}
+
 Controls cruise_controls() {
   Controls c;
   c.collective_rad = deg(9.0);
@@ -33,10 +42,8 @@ Controls cruise_controls() {
 // 0.1 % in C_T, 1 % of the first flap harmonics (checked to converge together as the step
 // shrinks).
 TEST(RotorModel, BladeSymmetricMarchMatchesMarchingEveryBlade) {
-  UniformRotor rotor;
+  UniformRotor rotor = hinged_rotor();
   rotor.cd0 = 0.01;
-  rotor.root_cutout_r_R = 0.2;
-  rotor.hub.flap_hinge_offset_m = 0.05 * rotor.radius_m;
   ComprehensiveSettings settings;
   settings.inflow_model = "peters-he";
   const RotorModel symmetric(rotor.input(), settings);
@@ -92,9 +99,7 @@ TEST(RotorModel, WarmStartFromThePeriodicState) {
 // 1e-5 on C_T, 1e-6 rad on the flap harmonics), and the chain needs fewer revolutions than the
 // same chain with the pairs dropped.
 TEST(RotorModel, WarmStartCarriesTheAccelerationHistory) {
-  UniformRotor rotor;
-  rotor.root_cutout_r_R = 0.2;
-  rotor.hub.flap_hinge_offset_m = 0.05 * rotor.radius_m;
+  const UniformRotor rotor = hinged_rotor();
   ComprehensiveSettings settings;
   settings.inflow_model = "peters-he";
   settings.azimuth_steps = 36;
@@ -140,9 +145,7 @@ TEST(RotorModel, WarmStartCarriesTheAccelerationHistory) {
 // revolutions. A march of fixed revolutions from the same start repeats the accelerated march
 // exactly (the trim's finite differences and its final maps rely on it, docs/trim.md §2.1).
 TEST(RotorModel, AcceleratedMarchReachesThePlainMarchsPeriodicState) {
-  UniformRotor rotor;
-  rotor.root_cutout_r_R = 0.2;
-  rotor.hub.flap_hinge_offset_m = 0.05 * rotor.radius_m;
+  const UniformRotor rotor = hinged_rotor();
   ComprehensiveSettings settings;
   settings.inflow_model = "peters-he";
   const RotorModel accelerated(rotor.input(), settings);
