@@ -788,14 +788,17 @@ class SolverImpl final : public Solver {
     }
     // Momentum exchange (Ladd 1994; Krueger et al. 2017, Eq. 11.8): each link onto a solid
     // gives it (f_out + f_in) c_out, f_out the population sent into the wall, f_in the one
-    // returned (full populations, weights added back).
+    // returned. The stored populations are deviations from the weights (rest at rho = 1), so
+    // this is the force of the gauge pressure and the shear: the reference pressure's part,
+    // 2 w_i c_i per link, sums to zero over a closed surface, but not over the wetted part of a
+    // solid that touches another one (a hub sphere on a fuselage box), where it would add
+    // rho c_s^2 times the hidden area.
     for (auto& v : object_force_)
       v = Vec3{0, 0, 0};
     for (std::size_t m = 0; m < t.object_link.size(); ++m) {
       const auto l = static_cast<std::size_t>(t.object_link[m]);
       const int i = t.direction[m];
-      const double w = d3q19::weight(i);
-      const double sum = static_cast<double>(f[src[l]]) + static_cast<double>(f[dst[l]]) + 2.0 * w;
+      const double sum = static_cast<double>(f[src[l]]) + static_cast<double>(f[dst[l]]);
       const auto& c = d3q19::kVelocity[static_cast<std::size_t>(i)];
       Vec3& F = object_force_[static_cast<std::size_t>(t.object[m])];
       for (std::size_t a = 0; a < 3; ++a)

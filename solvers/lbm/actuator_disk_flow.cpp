@@ -232,9 +232,39 @@ ActuatorDiskFlow::ActuatorDiskFlow(const DiskFlowSettings& settings,
     }
   }
   solver_ = Solver::create(config);
+  add_bodies();
   solver_->initialize_uniform(1.0, inflow);
   rotor_cells_.resize(rotors.size());
   last_loads_.resize(rotors.size());
+}
+
+void ActuatorDiskFlow::add_bodies() {
+  const std::string& location = settings_.bodies_location;
+  const GridSize size = solver_->grid().size();
+  for (std::size_t n = 0; n < settings_.bodies.size(); ++n) {
+    const DiskFlowBody& body = settings_.bodies[n];
+    const std::string index = std::to_string(n);
+    const std::string where =
+        location.starts_with('/') ? location + "/" + index : location + "[" + index + "]";
+    if (!has_volume(body.shape_m)) {
+      throw LbmInputError(settings_.bodies_file, where, describe(body.shape_m, "m"),
+                          "a sphere with radius > 0, a box with upper > lower along every axis or "
+                          "an ellipsoid with semi-axes > 0");
+    }
+    const int id =
+        solver_->add_solid(rescaled(body.shape_m, to_vec3(origin_m_), units_.dx_m()), body.wall);
+    if (solver_->object_cells(id) == 0) {
+      throw LbmInputError(
+          settings_.bodies_file, where, describe(body.shape_m, "m"),
+          "a body that contains at least one lattice cell centre of its own (cells "
+          "of " +
+              round_trip_text(units_.dx_m()) + " m, a box of " + std::to_string(size.nx) + " x " +
+              std::to_string(size.ny) + " x " + std::to_string(size.nz) + " cells from " +
+              round_trip_text(origin_m_.x()) + ", " + round_trip_text(origin_m_.y()) + ", " +
+              round_trip_text(origin_m_.z()) + " m; not inside an earlier body)");
+    }
+    body_ids_.push_back(id);
+  }
 }
 
 ActuatorDiskFlow::~ActuatorDiskFlow() = default;
@@ -400,6 +430,9 @@ DiskFlowRun ActuatorDiskFlow::run(const std::vector<airloads::RotorDiskState>& r
                                   "a disk that lies inside the flow box (enlarge domain_R or "
                                   "move rotor_position_fraction)");
             }
+            // A body's cell takes no force (a solid has no momentum to receive); the others
+            // are renormalised below.
+            if (!solver_->is_fluid({i, j, k})) continue;
             rc.cells.push_back({i, j, k});
             rc.stencils.push_back(
                 airloads::bilinear_stencil(st.grid, d.r_m / st.geometry.radius_m, d.psi_rad));
@@ -411,11 +444,13 @@ DiskFlowRun ActuatorDiskFlow::run(const std::vector<airloads::RotorDiskState>& r
       }
       if (rc.cells.empty()) {
         throw LbmInputError("", where + ".grid", st.grid.describe(),
-                            "a loaded annulus wider than a cell (no cell centre lies in it)");
+                            "a loaded annulus wider than a cell, outside the solid bodies (no "
+                            "fluid cell centre lies in it)");
       }
       // Rescale the weights so that they sum to the annulus area exactly: then a uniform load
       // puts exactly T into the fluid whatever the tilt and the position of the disk relative
-      // to the cells (the raw sum is within 0.5 %, tests/airloads/test_actuator_disk.cpp).
+      // to the cells (the raw sum is within 0.5 %, tests/airloads/test_actuator_disk.cpp), and
+      // with the cells inside bodies dropped.
       const double annulus_m2 = std::numbers::pi * (spreading.tip_m * spreading.tip_m -
                                                     spreading.root_m * spreading.root_m);
       for (double& w : rc.volume_weight_m2)
@@ -541,6 +576,16 @@ DiskFlowRun ActuatorDiskFlow::run(const std::vector<airloads::RotorDiskState>& r
   // Time averages of the returned maps over the same window, per rotor packed as
   // [M2cn; M2cc; M2cm; lambda; thrust; torque].
   std::vector<MovingWindow> averages(rotors.size(), MovingWindow(window_samples));
+  MovingWindow body_forces(window_samples);  // [F_x, F_y, F_z] of every body, lattice units
+  auto sample_body_forces = [&] {
+    Eigen::VectorXd f(3 * static_cast<Eigen::Index>(body_ids_.size()));
+    for (std::size_t b = 0; b < body_ids_.size(); ++b) {
+      const Vec3 m = solver_->object_force(body_ids_[b]);
+      for (int a = 0; a < 3; ++a)
+        f(static_cast<Eigen::Index>(3 * b) + a) = m[static_cast<std::size_t>(a)];
+    }
+    body_forces.push(f);
+  };
 
   std::vector<CellForce> forces;
   auto apply_loads = [&](double ramp) {
@@ -603,6 +648,7 @@ DiskFlowRun ActuatorDiskFlow::run(const std::vector<airloads::RotorDiskState>& r
       eta.clear();
       for (auto& a : averages)
         a.clear();
+      body_forces.clear();
     }
     if (sample_now) {
       Eigen::VectorXd q(scales.size());
@@ -623,6 +669,7 @@ DiskFlowRun ActuatorDiskFlow::run(const std::vector<airloads::RotorDiskState>& r
         packed(4 * m + 1) = t.torque_Nm;
         averages[n].push(packed);
       }
+      sample_body_forces();
       detector.add(q);
       measure = detector.measure();
       if (ramp_done) eta.add(static_cast<double>(steps), measure);
@@ -693,6 +740,14 @@ DiskFlowRun ActuatorDiskFlow::run(const std::vector<airloads::RotorDiskState>& r
         airloads::disk_integral(st.grid, out.inflow.inflow_ratio) / r.annulus_R2;
     result.rotors.push_back(std::move(out));
     last_loads_[n] = r.applied;
+  }
+  if (body_forces.size() == 0) sample_body_forces();
+  const Eigen::VectorXd body_mean = body_forces.mean();
+  for (std::size_t b = 0; b < body_ids_.size(); ++b) {
+    Eigen::Vector3d f_N;
+    for (int a = 0; a < 3; ++a)
+      f_N(a) = units_.cell_force_to_physical(body_mean(static_cast<Eigen::Index>(3 * b) + a));
+    result.body_force_N.push_back(f_N);
   }
   result.steps = steps;
   result.converged = converged;

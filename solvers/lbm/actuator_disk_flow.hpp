@@ -23,6 +23,7 @@
 #include "airloads/actuator_disk.hpp"
 #include "airloads/rotor_disk.hpp"
 #include "airloads/rotor_geometry.hpp"
+#include "solvers/lbm/shapes.hpp"
 #include "solvers/lbm/solver.hpp"
 #include "solvers/lbm/steady_state.hpp"
 #include "solvers/lbm/units.hpp"
@@ -51,6 +52,13 @@ enum class InitialFlow {
 };
 std::string to_string(InitialFlow initial);
 
+// A solid body in an actuator-disk flow (a hub sphere, a fuselage box or ellipsoid): a shape of
+// shapes.hpp whose coordinates and lengths are in metres in the case frame, and its wall model.
+struct DiskFlowBody {
+  Shape shape_m;
+  SolidWall wall = SolidWall::HalfwayBounceBack;
+};
+
 struct DiskFlowSettings {
   int cells_per_radius = 16;                 // Delta x = R / cells_per_radius
   Eigen::Vector3d domain_R{6.0, 6.0, 10.0};  // box edges in units of R (x, y, z of the case)
@@ -59,6 +67,17 @@ struct DiskFlowSettings {
   // w_hat) and, in z, 0.1 higher, so that a hover disk sits 40 % of the height from the top.
   std::optional<Eigen::Vector3d> rotor_position_fraction;
   DomainBoundaries boundaries = DomainBoundaries::free_air;
+  // Solid bodies: the cells whose centres a body contains become bounce-back solids
+  // (Solver::add_solid), added in this order. Disk force cells inside a body are dropped and the
+  // rest renormalised, so the fluid still receives the whole integrated load; disk sampling
+  // points inside a body see the air at rest. Each body must contain at least one cell centre
+  // that no earlier body holds.
+  std::vector<DiskFlowBody> bodies;
+  // Where the bodies were given, for the error about a body that holds no cell (known only once
+  // the lattice exists): the input file and the location of the array, a JSON pointer such as
+  // "/cfd/lbm/bodies" (body n is then ".../n"). Empty file: in-memory settings.
+  std::string bodies_file;
+  std::string bodies_location = "DiskFlowSettings::bodies";
   double max_lattice_velocity = 0.1;  // |V_inf| + 2 v_h maps to this (units.hpp)
   double relaxation_time = 0.505;     // tau; lattice viscosity (tau - 1/2)/3
   double smagorinsky_constant = 0.1;
@@ -112,6 +131,10 @@ struct DiskFlowRun {
   double wall_time_s = 0.0;
   double mlups = 0.0;   // lattice cell updates per second over the run, in millions
   std::string message;  // why it stopped
+  // Per body (DiskFlowSettings::bodies): the force of the air on it [N], case frame, by momentum
+  // exchange (Ladd 1994) and averaged over the same window as the disk quantities; in hover its
+  // -z component is the body's download.
+  std::vector<Eigen::Vector3d> body_force_N;
 };
 
 class ActuatorDiskFlow {
@@ -161,6 +184,9 @@ class ActuatorDiskFlow {
 
  private:
   struct RotorCells;  // disk cells of one rotor (actuator_disk_flow.cpp)
+  // Turns settings_.bodies into solids of the lattice (LbmInputError naming a body that holds
+  // no cell).
+  void add_bodies();
   // Fresh field: the momentum-theory slipstream of every rotor (v_h per rotor).
   void initialize_slipstream(const std::vector<airloads::RotorDiskState>& rotors,
                              const std::vector<double>& v_h);
@@ -173,6 +199,7 @@ class ActuatorDiskFlow {
   std::unique_ptr<Solver> solver_;
   std::vector<RotorCells> rotor_cells_;
   std::vector<airloads::DiskLoad> last_loads_;  // per rotor, from the previous run (may be empty)
+  std::vector<int> body_ids_;                   // solver object id of each body
 };
 
 }  // namespace rotorcouple::lbm

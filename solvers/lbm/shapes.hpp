@@ -3,6 +3,7 @@
 // a fuselage or a tunnel insert. Coordinates are lattice coordinates (cell centre of (i, j, k) at
 // (i, j, k)); a cell is solid when its centre lies inside the shape (staircase approximation).
 
+#include <string>
 #include <variant>
 
 #include "solvers/lbm/grid.hpp"
@@ -35,5 +36,16 @@ using Shape = std::variant<Sphere, Box, Ellipsoid>;
 enum class SolidWall { HalfwayBounceBack, InterpolatedBounceBack };
 
 bool contains(const Shape& shape, const Vec3& point);
+
+// True when the shape has a volume: radius > 0, upper > lower along every axis, semi-axes > 0.
+bool has_volume(const Shape& shape);
+
+// The shape seen from a frame whose origin is at `origin` and whose unit length is `spacing` in
+// the shape's units: lattice coordinates of a shape given in metres (origin: the case-frame
+// position of cell (0, 0, 0)'s centre, spacing: Delta x).
+Shape rescaled(const Shape& shape, const Vec3& origin, double spacing);
+
+// "sphere at (x, y, z) m, radius r m" and the like, for messages; `unit` follows each length.
+std::string describe(const Shape& shape, const std::string& unit);
 
 }  // namespace rotorcouple::lbm

@@ -124,6 +124,11 @@ int Solver::add_solid(const Shape& shape, SolidWall wall) {
   return id;
 }
 
+std::int64_t Solver::object_cells(int id) const {
+  if (id < 1 || id > objects_) return 0;
+  return std::count(cell_type_.begin(), cell_type_.end(), static_cast<std::uint8_t>(id));
+}
+
 bool Solver::is_fluid(const CellIndex& cell) const {
   return grid_.interior(cell) && cell_type_[static_cast<std::size_t>(grid_.index(cell))] == 0;
 }

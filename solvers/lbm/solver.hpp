@@ -108,6 +108,8 @@ class Solver {
   // (SolidWall). The new solid cells are at rest; the flow elsewhere is kept.
   int add_solid(const Shape& shape, SolidWall wall = SolidWall::HalfwayBounceBack);
   bool is_fluid(const CellIndex& cell) const;
+  // Number of cells that solid object `id` holds (0 for an id that holds none or does not exist).
+  std::int64_t object_cells(int id) const;
 
   // Equilibrium at the given state in every fluid cell; resets the step counter to 0.
   virtual void initialize(const std::function<FlowSample(const CellIndex&)>& state) = 0;
@@ -139,7 +141,9 @@ class Solver {
   // Bytes the solver holds: populations (with halo and padding) plus the cell, run, sponge,
   // force and boundary-link tables.
   virtual std::size_t memory_bytes() const = 0;
-  // Momentum the fluid gave solid object `id` in the last step (momentum exchange; Ladd 1994).
+  // Momentum the fluid gave solid object `id` in the last step (momentum exchange; Ladd 1994):
+  // the force of the pressure relative to the reference density rho = 1 and of the shear on the
+  // object's wetted surface.
   Vec3 object_force(int id) const;
 
   // Restart: binary file with header (magic, version, sizes, precision, step, geometry and

@@ -203,6 +203,90 @@ TEST(ActuatorDiskFlow, RestartRoundTripContinuesIdentically) {
   std::filesystem::remove(file);
 }
 
+// A hub sphere at the disk centre and a fuselage box under the disk (case frame, metres).
+std::vector<DiskFlowBody> hub_and_fuselage() {
+  return {DiskFlowBody{Sphere{{0.0, 0.0, 0.0}, 0.3 * kR}},
+          DiskFlowBody{Box{{-0.8 * kR, -0.2 * kR, -0.7 * kR}, {1.0 * kR, 0.2 * kR, -0.3 * kR}}}};
+}
+
+// Sum of the z components of the solver's cell forces, in newtons.
+double applied_force_z_N(const ActuatorDiskFlow& flow) {
+  double sum = 0.0;
+  for (const CellForce& f : flow.solver().forces())
+    sum += flow.units().cell_force_to_physical(f.force[2]);
+  return sum;
+}
+
+TEST(ActuatorDiskFlow, BodiesAreSolidsAndTheDiskForceStaysWhole) {
+  const auto g = rectangular_rotor(kR, 4, 0.08);
+  DiskFlowSettings s = small_settings();
+  s.max_steps = 120;
+  const auto state = disk_state(g, small_grid(), kOmega, kThrust);
+  ActuatorDiskFlow clean(s, sea_level(), {g}, {kThrust});
+  clean.run({state}, DiskLoadMode::uniform_thrust);
+  s.bodies = hub_and_fuselage();
+  ActuatorDiskFlow flow(s, sea_level(), {g}, {kThrust});
+  // The lattice cells at the hub and in the fuselage are solid, the disk rim is fluid.
+  auto cell_at = [&](const Eigen::Vector3d& x_m) {
+    const Eigen::Vector3d c = flow.lattice_coordinates(x_m);
+    return CellIndex{static_cast<int>(std::lround(c.x())), static_cast<int>(std::lround(c.y())),
+                     static_cast<int>(std::lround(c.z()))};
+  };
+  EXPECT_FALSE(flow.solver().is_fluid(cell_at(Eigen::Vector3d::Zero())));
+  EXPECT_FALSE(flow.solver().is_fluid(cell_at(Eigen::Vector3d(0.5 * kR, 0.0, -0.5 * kR))));
+  EXPECT_TRUE(flow.solver().is_fluid(cell_at(Eigen::Vector3d(0.7 * kR, 0.0, 0.0))));
+  const DiskFlowRun run = flow.run({state}, DiskLoadMode::uniform_thrust);
+  // The disk cells inside the hub sphere are dropped (0.1 R root, 0.3 R hub) and the others
+  // renormalised: the fluid receives -T along the shaft exactly (rounding only) with and without
+  // the bodies (the ramp is over after the 60-step window).
+  EXPECT_LT(flow.forced_cells(), clean.forced_cells());
+  EXPECT_NEAR(applied_force_z_N(flow), -kThrust, 1e-9 * kThrust);
+  EXPECT_NEAR(applied_force_z_N(clean), -kThrust, 1e-9 * kThrust);
+  for (const CellForce& f : flow.solver().forces())
+    EXPECT_TRUE(flow.solver().is_fluid(f.cell));
+  // The air in a body is at rest, and the wake pushes the fuselage down (its download).
+  EXPECT_EQ(flow.velocity_m_s(Eigen::Vector3d(0.1 * kR, 0.0, -0.5 * kR)).norm(), 0.0);
+  ASSERT_EQ(run.body_force_N.size(), 2u);
+  EXPECT_LT(run.body_force_N[1].z(), 0.0);
+  EXPECT_TRUE(run.body_force_N[0].allFinite());
+  // A restart written without the bodies does not fit the lattice with them.
+  const auto file = temp_file("clean.bin");
+  clean.save_restart(file);
+  EXPECT_THROW(flow.load_restart(file), LbmInputError);
+  std::filesystem::remove(file);
+}
+
+TEST(ActuatorDiskFlow, BodiesAreCheckedAgainstTheLattice) {
+  const auto g = rectangular_rotor(kR, 4, 0.08);
+  auto message = [&](std::vector<DiskFlowBody> bodies) {
+    DiskFlowSettings s = small_settings();
+    s.bodies = std::move(bodies);
+    s.bodies_file = "case.json";
+    s.bodies_location = "/cfd/lbm/bodies";
+    try {
+      ActuatorDiskFlow flow(s, sea_level(), {g}, {kThrust});
+    } catch (const LbmInputError& e) {
+      return std::string(e.what());
+    }
+    return std::string();
+  };
+  // Cells of 1/6 m, centres at multiples of 1/6 from the hub: a sphere of 0.02 m half-way
+  // between centres holds none; a second body inside the first holds none of its own.
+  const std::string small = message({DiskFlowBody{Sphere{{0.08, 0.08, 0.08}, 0.02}}});
+  EXPECT_NE(small.find("case.json"), std::string::npos) << small;
+  EXPECT_NE(small.find("/cfd/lbm/bodies/0"), std::string::npos) << small;
+  EXPECT_NE(small.find("sphere at (0.08, 0.08, 0.08) m, radius 0.02 m"), std::string::npos)
+      << small;
+  const std::string inside = message({DiskFlowBody{Sphere{{0.0, 0.0, -1.0}, 0.5}},
+                                      DiskFlowBody{Ellipsoid{{0.0, 0.0, -1.0}, {0.3, 0.2, 0.2}}}});
+  EXPECT_NE(inside.find("/cfd/lbm/bodies/1"), std::string::npos) << inside;
+  EXPECT_NE(inside.find("earlier body"), std::string::npos) << inside;
+  const std::string flat = message({DiskFlowBody{Box{{0.0, 0.0, -1.0}, {1.0, 0.0, -0.5}}}});
+  EXPECT_NE(flat.find("/cfd/lbm/bodies/0"), std::string::npos) << flat;
+  EXPECT_NE(flat.find("upper > lower"), std::string::npos) << flat;
+  EXPECT_EQ(message({DiskFlowBody{Ellipsoid{{0.0, 0.0, -1.0}, {0.5, 0.3, 0.3}}}}), "");
+}
+
 TEST(ActuatorDiskFlow, BladeElementModeReturnsComputedAirloads) {
   const auto g = rectangular_rotor(kR, 4, 0.08);
   DiskFlowSettings s = small_settings();
