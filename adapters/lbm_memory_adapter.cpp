@@ -80,6 +80,7 @@ CfdResult LbmMemoryAdapter::run(const CfdRequest& request, const CfdProgressCall
     throw CfdError(lbm_source, e.what());
   }
 
+  body_force_N_ = run.body_force_N;
   CfdResult result;
   result.rotors = std::move(run.rotors);
   result.diagnostics.steps = run.steps;

@@ -74,6 +74,9 @@ class LbmMemoryAdapter final : public CfdAdapter {
   // Units (Delta x, Delta t, tau, Reynolds and Mach numbers) and boundary faces of the flow, with
   // its warnings; empty before the first run.
   std::string describe() const;
+  // Per solid body of the settings: the force of the air on it [N, case frame] averaged over
+  // the last run's steady window (lbm::DiskFlowRun::body_force_N); empty before the first run.
+  const std::vector<Eigen::Vector3d>& body_force_N() const { return body_force_N_; }
 
  private:
   void build_flow(const CfdRequest& request, const MemoryAdapterSetup& setup);
@@ -82,6 +85,7 @@ class LbmMemoryAdapter final : public CfdAdapter {
   std::unique_ptr<lbm::ActuatorDiskFlow> flow_;
   std::optional<MemoryAdapterSetup> setup_;             // of flow_ (or of a pending restore)
   std::optional<std::filesystem::path> pending_field_;  // restore_state: loaded by the next run
+  std::vector<Eigen::Vector3d> body_force_N_;           // of the last run
 };
 
 }  // namespace rotorcouple::adapters

@@ -291,6 +291,20 @@ int run_cfd(const Arguments& args, std::ostream& out, std::ostream& err) {
   }
   j["rotors"] = nlohmann::json::array();
   std::string text;
+  if (lbm_adapter && !lbm_adapter->body_force_N().empty()) {
+    // The force of the air on each solid body (momentum exchange, averaged like the disk maps);
+    // in hover its -z component is the download that the rotor thrust has to carry as well.
+    const std::vector<lbm::DiskFlowBody>& bodies = lbm_adapter->flow()->settings().bodies;
+    j["bodies"] = nlohmann::json::array();
+    for (std::size_t b = 0; b < bodies.size(); ++b) {
+      const Eigen::Vector3d& f = lbm_adapter->body_force_N()[b];
+      const std::string shape = lbm::describe(bodies[b].shape_m, "m");
+      j["bodies"].push_back({{"body", shape}, {"force_N", {f.x(), f.y(), f.z()}}});
+      text += "body " + std::to_string(b) + " (" + shape + "): force (" +
+              printf_text("%.3f", f.x()) + ", " + printf_text("%.3f", f.y()) + ", " +
+              printf_text("%.3f", f.z()) + ") N\n";
+    }
+  }
   for (std::size_t i = 0; i < c.rotors.size(); ++i) {
     const airloads::RotorDiskResult& r = result.rotors[i];
     const airloads::RotorDiskState& s = request.rotors[i];

@@ -125,9 +125,14 @@ constexpr std::array<EnumName<FvConvection>, 3> fv_convections{{
     {"upwind", FvConvection::upwind},
     {"central", FvConvection::central},
 }};
-constexpr std::array<EnumName<FvBodyType>, 2> fv_body_types{{
-    {"sphere", FvBodyType::sphere},
-    {"box", FvBodyType::box},
+constexpr std::array<EnumName<BodyShape>, 3> body_shapes{{
+    {"sphere", BodyShape::sphere},
+    {"box", BodyShape::box},
+    {"ellipsoid", BodyShape::ellipsoid},
+}};
+constexpr std::array<EnumName<BodyWall>, 2> body_walls{{
+    {"halfway-bounce-back", BodyWall::halfway_bounce_back},
+    {"interpolated-bounce-back", BodyWall::interpolated_bounce_back},
 }};
 constexpr std::array<EnumName<CouplingMode>, 2> coupling_modes{{
     {"delta-airloads", CouplingMode::delta_airloads},
@@ -801,6 +806,70 @@ std::optional<TrimSettings> read_trim(std::optional<JsonObjectReader> in, const 
 
 constexpr std::string_view domain_text = "domain size in rotor radii (x, y, z), each > 2";
 
+// Which CFD reads the bodies: the finite volume has blocked cells only, so no wall model.
+enum class BodyWalls { selectable, staircase_only };
+
+// Solid bodies of a built-in CFD. Whether a body holds any cell depends on the grid, which the
+// solver builds: it reports a body that holds none under the same pointer.
+std::vector<BodySettings> read_bodies(JsonObjectReader& cfd, BodyWalls walls) {
+  std::vector<BodySettings> bodies;
+  std::vector<JsonObjectReader> entries = cfd.optional_objects(
+      "bodies", ArrayLength::at_least(1),
+      "solid bodies with no-slip walls: a hub sphere, a fuselage box or ellipsoid");
+  constexpr std::array<char, 3> axes{'x', 'y', 'z'};
+  for (JsonObjectReader& in : entries) {
+    BodySettings body;
+    body.type = in.required_enum("type", names(body_shapes), "body shape");
+    const std::string shape(to_string(body.type));
+    auto forbid = [&](std::initializer_list<std::string_view> keys, const std::string& owner) {
+      for (std::string_view key : keys)
+        in.forbid(key, "it belongs to " + owner + " (type is \"" + shape + "\")");
+    };
+    if (body.type != BodyShape::box) {
+      forbid({"lower_m", "upper_m"}, "a \"box\"");
+      body.centre_m =
+          vector3(in.required_numbers("centre_m", ArrayLength::exactly(3), Range::any(), "m",
+                                      "sphere, ellipsoid: centre in the case frame"));
+    }
+    if (body.type == BodyShape::sphere) {
+      forbid({"semi_axes_m"}, "an \"ellipsoid\"");
+      body.radius_m =
+          in.required_number("radius_m", Range::greater_than(0.0), "m", "sphere: radius");
+    } else if (body.type == BodyShape::ellipsoid) {
+      forbid({"radius_m"}, "a \"sphere\"");
+      body.semi_axes_m = vector3(
+          in.required_numbers("semi_axes_m", ArrayLength::exactly(3), Range::greater_than(0.0), "m",
+                              "ellipsoid: semi-axes along the case frame's x, y, z"));
+    } else {
+      forbid({"centre_m", "radius_m", "semi_axes_m"}, "a \"sphere\" or an \"ellipsoid\"");
+      body.lower_m =
+          vector3(in.required_numbers("lower_m", ArrayLength::exactly(3), Range::any(), "m",
+                                      "box: corner of least x, y, z in the case frame"));
+      body.upper_m =
+          vector3(in.required_numbers("upper_m", ArrayLength::exactly(3), Range::any(), "m",
+                                      "box: corner of greatest x, y, z in the case frame"));
+      for (std::size_t a = 0; a < 3; ++a) {
+        const auto axis = static_cast<Eigen::Index>(a);
+        if (!(body.upper_m(axis) > body.lower_m(axis)))
+          in.fail_at_element("upper_m", a,
+                             "a number > " + round_trip_text(body.lower_m(axis)) +
+                                 " (m), lower_m's " + std::string(1, axes[a]) +
+                                 ": a box extends from lower_m up to upper_m along every axis");
+      }
+    }
+    if (walls == BodyWalls::selectable) {
+      body.wall = in.optional_enum("wall", BodyWall::halfway_bounce_back, names(body_walls),
+                                   "wall model: on the staircase of solid cells, or interpolated "
+                                   "onto the shape's surface (curved bodies a few cells across)");
+    } else {
+      in.forbid("wall", "the finite-volume solver's bodies are blocked cells with no-slip faces");
+    }
+    in.finish();
+    bodies.push_back(body);
+  }
+  return bodies;
+}
+
 LbmSettings read_lbm(JsonObjectReader in) {
   LbmSettings s;
   s.cells_per_radius = static_cast<int>(in.optional_integer(
@@ -851,6 +920,7 @@ LbmSettings read_lbm(JsonObjectReader in) {
                                          "under-relaxation of each blade-element load update");
   s.threads = static_cast<int>(in.optional_integer("threads", 0, IntegerRange::closed(0, 1024),
                                                    "OpenMP threads; 0: the OpenMP default"));
+  s.bodies = read_bodies(in, BodyWalls::selectable);
   in.finish();
   return s;
 }
@@ -873,48 +943,6 @@ CfdLoadSettings read_cfd_load(std::optional<JsonObjectReader> in, std::size_t ro
   }
   in->finish();
   return s;
-}
-
-// Solid bodies of the finite-volume solver. Whether a body blocks any cell depends on the grid,
-// which the solver builds: it reports a body that blocks none under the same pointer.
-std::vector<FvBody> read_fv_bodies(JsonObjectReader& fv) {
-  std::vector<FvBody> bodies;
-  std::vector<JsonObjectReader> entries = fv.optional_objects(
-      "bodies", ArrayLength::at_least(1),
-      "solid bodies (blocked cells with no-slip faces): a hub sphere, a fuselage box");
-  constexpr std::array<char, 3> axes{'x', 'y', 'z'};
-  for (JsonObjectReader& in : entries) {
-    FvBody body;
-    body.type = in.required_enum("type", names(fv_body_types), "body shape");
-    if (body.type == FvBodyType::sphere) {
-      for (std::string_view key : {"lower_m", "upper_m"})
-        in.forbid(key, "it is a corner of a \"box\" (type is \"sphere\")");
-      body.centre_m = vector3(in.required_numbers("centre_m", ArrayLength::exactly(3), Range::any(),
-                                                  "m", "sphere: centre in the case frame"));
-      body.radius_m =
-          in.required_number("radius_m", Range::greater_than(0.0), "m", "sphere: radius");
-    } else {
-      for (std::string_view key : {"centre_m", "radius_m"})
-        in.forbid(key, "it belongs to a \"sphere\" (type is \"box\")");
-      body.lower_m =
-          vector3(in.required_numbers("lower_m", ArrayLength::exactly(3), Range::any(), "m",
-                                      "box: corner of least x, y, z in the case frame"));
-      body.upper_m =
-          vector3(in.required_numbers("upper_m", ArrayLength::exactly(3), Range::any(), "m",
-                                      "box: corner of greatest x, y, z in the case frame"));
-      for (std::size_t a = 0; a < 3; ++a) {
-        const auto axis = static_cast<Eigen::Index>(a);
-        if (!(body.upper_m(axis) > body.lower_m(axis)))
-          in.fail_at_element("upper_m", a,
-                             "a number > " + round_trip_text(body.lower_m(axis)) +
-                                 " (m), lower_m's " + std::string(1, axes[a]) +
-                                 ": a box extends from lower_m up to upper_m along every axis");
-      }
-    }
-    in.finish();
-    bodies.push_back(body);
-  }
-  return bodies;
 }
 
 FvSettings read_fv(JsonObjectReader in) {
@@ -956,7 +984,7 @@ FvSettings read_fv(JsonObjectReader in) {
                          "Smagorinsky constant of the eddy-viscosity option (0: laminar)");
   s.boundaries = in.optional_enum("boundaries", LbmBoundaries::free_air, names(lbm_boundaries),
                                   "box faces: free air, or wind-tunnel walls parallel to the wind");
-  s.bodies = read_fv_bodies(in);
+  s.bodies = read_bodies(in, BodyWalls::staircase_only);
   in.finish();
   return s;
 }
@@ -1247,8 +1275,12 @@ std::string_view to_string(PressureVelocityCoupling v) {
 std::string_view to_string(FvConvection v) {
   return name_in(fv_convections, v);
 }
-std::string_view to_string(FvBodyType v) {
-  return name_in(fv_body_types, v);
+std::string_view to_string(BodyShape v) {
+  return name_in(body_shapes, v);
+}
+
+std::string_view to_string(BodyWall v) {
+  return name_in(body_walls, v);
 }
 std::string_view to_string(CouplingMode v) {
   return name_in(coupling_modes, v);

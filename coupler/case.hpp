@@ -257,6 +257,26 @@ enum class FvConvection { tvd, upwind, central };
 // wind axis are walls.
 enum class LbmBoundaries { free_air, wind_tunnel_no_slip, wind_tunnel_free_slip };
 
+// A solid body in the CFD domain: a sphere for a hub, an axis-aligned box or ellipsoid for a
+// fuselage or a tunnel insert, in the case frame and in metres. The LBM makes its cells bounce-back
+// solids (lbm::DiskFlowBody, wall model `wall`), the finite volume blocked cells with no-slip
+// faces (fv::SolidBody; staircase only).
+enum class BodyShape { sphere, box, ellipsoid };
+enum class BodyWall {
+  halfway_bounce_back,      // the wall on the staircase of solid cells
+  interpolated_bounce_back  // on the shape's surface (Bouzidi et al. 2001), LBM only
+};
+
+struct BodySettings {
+  BodyShape type = BodyShape::sphere;
+  Eigen::Vector3d centre_m = Eigen::Vector3d::Zero();     // sphere, ellipsoid
+  double radius_m = 0.0;                                  // sphere, > 0
+  Eigen::Vector3d semi_axes_m = Eigen::Vector3d::Zero();  // ellipsoid, > 0 along every axis
+  Eigen::Vector3d lower_m = Eigen::Vector3d::Zero();      // box: the corner of least x, y, z
+  Eigen::Vector3d upper_m = Eigen::Vector3d::Zero();      // box: > lower_m along every axis
+  BodyWall wall = BodyWall::halfway_bounce_back;
+};
+
 struct LbmSettings {
   int cells_per_radius = 16;
   Eigen::Vector3d domain_R{6.0, 6.0, 10.0};  // domain size in rotor radii (x, y, z)
@@ -268,6 +288,9 @@ struct LbmSettings {
   double relaxation_time = 0.51;    // tau; lattice viscosity (tau - 1/2)/3
   double smagorinsky_constant = 0.1;
   LbmBoundaries boundaries = LbmBoundaries::free_air;
+  // Each must contain at least one lattice cell centre, which the LBM checks when it builds its
+  // lattice (naming /cfd/lbm/bodies/N).
+  std::vector<BodySettings> bodies;
   int sponge_cells = 0;  // 0: automatic, max(8, cells_per_radius/2)
   double sponge_strength = 0.5;
   long long steady_window_steps = 0;    // 0: automatic, the time the fastest air needs for 2 R
@@ -275,18 +298,6 @@ struct LbmSettings {
   int load_update_interval_steps = 10;  // blade-element loads recomputed every ...
   double load_relaxation = 0.3;         // ... with this under-relaxation factor
   int threads = 0;                      // OpenMP threads; 0: the OpenMP default
-};
-
-// A solid body in the finite-volume domain (fv::SolidBody, blocked cells with no-slip faces):
-// a sphere for a hub, an axis-aligned box for a fuselage or a tunnel insert. Case frame, metres.
-enum class FvBodyType { sphere, box };
-
-struct FvBody {
-  FvBodyType type = FvBodyType::sphere;
-  Eigen::Vector3d centre_m = Eigen::Vector3d::Zero();  // sphere
-  double radius_m = 0.0;                               // sphere, > 0
-  Eigen::Vector3d lower_m = Eigen::Vector3d::Zero();   // box: the corner of least x, y, z
-  Eigen::Vector3d upper_m = Eigen::Vector3d::Zero();   // box: > lower_m along every axis
 };
 
 struct FvSettings {
@@ -311,7 +322,7 @@ struct FvSettings {
   LbmBoundaries boundaries = LbmBoundaries::free_air;  // the same box-face choices as the LBM
   // Each must contain at least one cell centre, which the FV solver checks when it builds its
   // grid (naming /cfd/fv/bodies/N).
-  std::vector<FvBody> bodies;
+  std::vector<BodySettings> bodies;  // halfway_bounce_back walls only
 };
 
 struct FileAdapterSettings {
@@ -420,7 +431,8 @@ std::string_view to_string(LbmBoundaries);
 std::string_view to_string(CfdLoadMode);
 std::string_view to_string(PressureVelocityCoupling);
 std::string_view to_string(FvConvection);
-std::string_view to_string(FvBodyType);
+std::string_view to_string(BodyShape);
+std::string_view to_string(BodyWall);
 std::string_view to_string(CouplingMode);
 std::string_view to_string(AccelerationMethod);
 

@@ -145,6 +145,29 @@ adapters::LbmAdapterSettings lbm_adapter_settings(const Case& c, lbm::DiskLoadMo
   f.load_update_interval_steps = s.load_update_interval_steps;
   f.load_relaxation = s.load_relaxation;
   f.threads = s.threads;
+  for (const BodySettings& b : s.bodies) {
+    lbm::DiskFlowBody body;
+    const lbm::Vec3 centre{b.centre_m.x(), b.centre_m.y(), b.centre_m.z()};
+    switch (b.type) {
+      case BodyShape::sphere:
+        body.shape_m = lbm::Sphere{centre, b.radius_m};
+        break;
+      case BodyShape::box:
+        body.shape_m = lbm::Box{{b.lower_m.x(), b.lower_m.y(), b.lower_m.z()},
+                                {b.upper_m.x(), b.upper_m.y(), b.upper_m.z()}};
+        break;
+      case BodyShape::ellipsoid:
+        body.shape_m =
+            lbm::Ellipsoid{centre, {b.semi_axes_m.x(), b.semi_axes_m.y(), b.semi_axes_m.z()}};
+        break;
+    }
+    body.wall = b.wall == BodyWall::interpolated_bounce_back
+                    ? lbm::SolidWall::InterpolatedBounceBack
+                    : lbm::SolidWall::HalfwayBounceBack;
+    f.bodies.push_back(body);
+  }
+  f.bodies_file = c.file.string();
+  f.bodies_location = "/cfd/lbm/bodies";
   return out;
 }
 
@@ -186,11 +209,18 @@ adapters::FvAdapterSettings fv_adapter_settings(const Case& c, fv::DiskLoadMode 
   f.boundaries = solver_boundaries<fv::DomainBoundaries>(s.boundaries);
   // Both are in the case frame and metres; the solver names a body that blocks no cell of its
   // grid by its case pointer.
-  for (const FvBody& b : s.bodies) {
-    if (b.type == FvBodyType::sphere)
-      f.bodies.emplace_back(fv::SolidSphere{b.centre_m, b.radius_m});
-    else
-      f.bodies.emplace_back(fv::SolidBox{b.lower_m, b.upper_m});
+  for (const BodySettings& b : s.bodies) {
+    switch (b.type) {
+      case BodyShape::sphere:
+        f.bodies.emplace_back(fv::SolidSphere{b.centre_m, b.radius_m});
+        break;
+      case BodyShape::box:
+        f.bodies.emplace_back(fv::SolidBox{b.lower_m, b.upper_m});
+        break;
+      case BodyShape::ellipsoid:
+        f.bodies.emplace_back(fv::SolidEllipsoid{b.centre_m, b.semi_axes_m});
+        break;
+    }
   }
   f.bodies_file = c.file.string();
   f.bodies_location = "/cfd/fv/bodies";

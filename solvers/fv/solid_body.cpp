@@ -25,15 +25,19 @@ Overloaded(Ts...) -> Overloaded<Ts...>;
 }  // namespace
 
 bool contains(const SolidBody& body, const Eigen::Vector3d& point_m) {
-  return std::visit(Overloaded{[&](const SolidSphere& s) {
-                                 return (point_m - s.centre_m).squaredNorm() <=
-                                        s.radius_m * s.radius_m;
-                               },
-                               [&](const SolidBox& b) {
-                                 return (point_m.array() >= b.lower_m.array()).all() &&
-                                        (point_m.array() <= b.upper_m.array()).all();
-                               }},
-                    body);
+  return std::visit(
+      Overloaded{[&](const SolidSphere& s) {
+                   return (point_m - s.centre_m).squaredNorm() <= s.radius_m * s.radius_m;
+                 },
+                 [&](const SolidBox& b) {
+                   return (point_m.array() >= b.lower_m.array()).all() &&
+                          (point_m.array() <= b.upper_m.array()).all();
+                 },
+                 [&](const SolidEllipsoid& e) {
+                   return ((point_m - e.centre_m).array() / e.semi_axes_m.array()).square().sum() <=
+                          1.0;
+                 }},
+      body);
 }
 
 std::string describe(const SolidBody& body) {
@@ -44,6 +48,10 @@ std::string describe(const SolidBody& body) {
                                [](const SolidBox& b) {
                                  return "box " + vector_text(b.lower_m) + " .. " +
                                         vector_text(b.upper_m) + " m";
+                               },
+                               [](const SolidEllipsoid& e) {
+                                 return "ellipsoid at " + vector_text(e.centre_m) +
+                                        " m, semi-axes " + vector_text(e.semi_axes_m) + " m";
                                }},
                     body);
 }
@@ -61,11 +69,14 @@ SolidMask solid_mask(const Grid& grid, const std::vector<SolidBody>& bodies,
         location.starts_with('/') ? location + "/" + index : location + "[" + index + "]";
     const bool sized = std::visit(
         Overloaded{[](const SolidSphere& s) { return s.radius_m > 0.0; },
-                   [](const SolidBox& b) { return (b.upper_m.array() > b.lower_m.array()).all(); }},
+                   [](const SolidBox& b) { return (b.upper_m.array() > b.lower_m.array()).all(); },
+                   [](const SolidEllipsoid& e) { return (e.semi_axes_m.array() > 0.0).all(); }},
         body);
     if (!sized) {
-      throw FvInputError(file, where, describe(body),
-                         "a sphere with radius > 0 or a box with upper > lower along every axis");
+      throw FvInputError(
+          file, where, describe(body),
+          "a sphere with radius > 0, a box with upper > lower along every axis or an "
+          "ellipsoid with semi-axes > 0");
     }
     std::size_t blocked = 0;
     for (int k = 0; k < grid.n(2); ++k) {

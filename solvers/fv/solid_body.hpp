@@ -1,8 +1,8 @@
 #pragma once
 // Simple solid bodies for the finite-volume solver's blocked cells (FlowSolver's SolidMask): a
-// sphere for a hub, an axis-aligned box for a fuselage or a tunnel insert (issue 7). A cell is
-// blocked when its centre lies inside a body (staircase approximation); the no-slip wall then
-// sits on the faces of the blocked cells (FlowSolver), so the body is represented to within
+// sphere for a hub, an axis-aligned box or ellipsoid for a fuselage or a tunnel insert (issue 7). A
+// cell is blocked when its centre lies inside a body (staircase approximation); the no-slip wall
+// then sits on the faces of the blocked cells (FlowSolver), so the body is represented to within
 // half a cell.
 
 #include <Eigen/Core>
@@ -26,7 +26,13 @@ struct SolidBox {
   Eigen::Vector3d upper_m = Eigen::Vector3d::Zero();
 };
 
-using SolidBody = std::variant<SolidSphere, SolidBox>;
+// Axis-aligned ellipsoid with semi-axes (a, b, c) along x, y, z.
+struct SolidEllipsoid {
+  Eigen::Vector3d centre_m = Eigen::Vector3d::Zero();
+  Eigen::Vector3d semi_axes_m = Eigen::Vector3d::Zero();
+};
+
+using SolidBody = std::variant<SolidSphere, SolidBox, SolidEllipsoid>;
 
 bool contains(const SolidBody& body, const Eigen::Vector3d& point_m);
 // "sphere at (0, 0, 0) m, radius 0.15 m" / "box (-1, -0.2, -0.6) .. (1, 0.2, -0.25) m".

@@ -107,6 +107,23 @@ TEST(CliCfd, AStepLimitBeforeSteadyStateExitsOne) {
   fs::remove_all(dir);
 }
 
+TEST(CliCfd, LbmBodiesAreListedWithTheForceOfTheAirOnThem) {
+  const fs::path dir = scratch("cli-cfd", "bodies");
+  const fs::path c = write_disk_case(dir, R"({"solver": "lbm", "load": {"mode": "uniform"},
+      "lbm": {"cells_per_radius": 6, "domain_R": [3.0, 3.0, 4.0], "sponge_cells": 3,
+              "steady_window_steps": 40, "threads": 1, "max_steps": 200,
+              "bodies": [{"type": "box", "lower_m": [-0.6, -0.2, -0.8], "upper_m": [0.8, 0.2, -0.4]}]}})");
+  const CliRun r = run_cli({"cfd", c.string(), "--output", (dir / "out").string(), "--json"});
+  EXPECT_TRUE(r.status == 0 || r.status == 1) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  ASSERT_EQ(j.at("bodies").size(), 1u) << r.out;
+  EXPECT_EQ(j["bodies"][0].at("body").get<std::string>(),
+            "box (-0.6, -0.2, -0.8) m .. (0.8, 0.2, -0.4) m");
+  // The wake of the hover disk pushes the box under it down.
+  EXPECT_LT(j["bodies"][0].at("force_N").at(2).get<double>(), 0.0) << r.out;
+  fs::remove_all(dir);
+}
+
 TEST(CliCfd, BladeElementModeWithTextOutputAndVtk) {
   const fs::path dir = scratch("cli-cfd", "blade-element");
   const fs::path c = write_case(dir, R"({"mode": "blade-element"})", 0.3, 400);

@@ -193,15 +193,25 @@ TEST(CaseLoading, FullCaseReadsEveryOption) {
   EXPECT_EQ(c.cfd.file->exchange_dir, data_dir / "cases/exchange");
   EXPECT_EQ(c.cfd.lbm->precision, Precision::single_precision);
   EXPECT_EQ(c.cfd.fv->pressure_velocity, PressureVelocityCoupling::simple);
-  ASSERT_EQ(c.cfd.fv->bodies.size(), 2u);
-  const FvBody& hub = c.cfd.fv->bodies[0];
-  EXPECT_EQ(hub.type, FvBodyType::sphere);
+  ASSERT_EQ(c.cfd.fv->bodies.size(), 3u);
+  const BodySettings& hub = c.cfd.fv->bodies[0];
+  EXPECT_EQ(hub.type, BodyShape::sphere);
   EXPECT_EQ(hub.centre_m, Eigen::Vector3d(-3.0, 0.0, 0.5));
   EXPECT_EQ(hub.radius_m, 0.4);
-  const FvBody& fuselage = c.cfd.fv->bodies[1];
-  EXPECT_EQ(fuselage.type, FvBodyType::box);
+  EXPECT_EQ(hub.wall, BodyWall::halfway_bounce_back);
+  const BodySettings& fuselage = c.cfd.fv->bodies[1];
+  EXPECT_EQ(fuselage.type, BodyShape::box);
   EXPECT_EQ(fuselage.lower_m, Eigen::Vector3d(-5.0, -1.0, -1.5));
   EXPECT_EQ(fuselage.upper_m, Eigen::Vector3d(4.0, 1.0, 0.0));
+  ASSERT_EQ(c.cfd.lbm->bodies.size(), 3u);
+  EXPECT_EQ(c.cfd.lbm->bodies[0].wall, BodyWall::halfway_bounce_back);
+  const BodySettings& ellipsoid = c.cfd.lbm->bodies[1];
+  EXPECT_EQ(ellipsoid.type, BodyShape::ellipsoid);
+  EXPECT_EQ(ellipsoid.centre_m, Eigen::Vector3d(-0.5, 0.0, -0.8));
+  EXPECT_EQ(ellipsoid.semi_axes_m, Eigen::Vector3d(4.5, 1.0, 0.7));
+  EXPECT_EQ(ellipsoid.wall, BodyWall::interpolated_bounce_back);
+  EXPECT_EQ(c.cfd.lbm->bodies[2].type, BodyShape::box);
+  EXPECT_EQ(c.cfd.fv->bodies[2].semi_axes_m, Eigen::Vector3d(2.5, 0.3, 0.3));
   EXPECT_EQ(c.coupling.acceleration.reused_cycles, 2);
   EXPECT_DOUBLE_EQ(c.coupling.acceleration.filter_limit, 1e-3);
   EXPECT_DOUBLE_EQ(c.coupling.controls_tolerance_rad, 0.02 * rad_per_deg);
@@ -426,12 +436,13 @@ TEST(CaseErrors, CrossSectionRules) {
                "external inflow map comes from the CFD through inflow coupling)");
 }
 
-TEST(CaseErrors, FvBodiesAreCheckedShapeByShape) {
+TEST(CaseErrors, BodiesAreCheckedShapeByShape) {
   // full.json: bodies/0 a sphere, bodies/1 a box [-5, -1, -1.5] .. [4, 1, 0] m.
   expect_error(case_error(modified(full_case, "/cfd/fv/bodies/1/type", "cylinder"), full_case),
-               "/cfd/fv/bodies/1/type", "\"cylinder\"", "one of \"sphere\", \"box\"");
+               "/cfd/fv/bodies/1/type", "\"cylinder\"",
+               "one of \"sphere\", \"box\", \"ellipsoid\"");
   expect_error(case_error(modified(full_case, "/cfd/fv/bodies/0/type", 1), full_case),
-               "/cfd/fv/bodies/0/type", "1", "one of \"sphere\", \"box\"");
+               "/cfd/fv/bodies/0/type", "1", "one of \"sphere\", \"box\", \"ellipsoid\"");
   expect_error(case_error(modified(full_case, "/cfd/fv/bodies/0/radius_m", 0.0), full_case),
                "/cfd/fv/bodies/0/radius_m", "0.0", "a number > 0 (m)");
   expect_error(case_error(modified(full_case, "/cfd/fv/bodies/0/radius_m", -0.4), full_case),
@@ -452,11 +463,12 @@ TEST(CaseErrors, FvBodiesAreCheckedShapeByShape) {
   // The other shape's keys, and a wrong array length.
   expect_error(case_error(modified(full_case, "/cfd/fv/bodies/1/radius_m", 0.4), full_case),
                "/cfd/fv/bodies/1/radius_m", "0.4",
-               "no \"radius_m\" key here: it belongs to a \"sphere\" (type is \"box\")");
+               "no \"radius_m\" key here: it belongs to a \"sphere\" or an \"ellipsoid\" (type is "
+               "\"box\")");
   expect_error(
       case_error(modified(full_case, "/cfd/fv/bodies/0/upper_m", {1.0, 1.0, 1.0}), full_case),
       "/cfd/fv/bodies/0/upper_m", "[1.0,1.0,1.0]",
-      "no \"upper_m\" key here: it is a corner of a \"box\" (type is \"sphere\")");
+      "no \"upper_m\" key here: it belongs to a \"box\" (type is \"sphere\")");
   expect_error(case_error(modified(full_case, "/cfd/fv/bodies/0/centre_m", {-3.0, 0.0}), full_case),
                "/cfd/fv/bodies/0/centre_m", "[-3.0,0.0]", "an array of exactly 3 numbers (m)");
   expect_error(
@@ -465,6 +477,25 @@ TEST(CaseErrors, FvBodiesAreCheckedShapeByShape) {
       "a known key; did you mean \"centre_m\"?");
   expect_error(case_error(modified(full_case, "/cfd/fv/bodies", json::array()), full_case),
                "/cfd/fv/bodies", "[]", "an array of at least 1 objects");
+  // The LBM's bodies: the same shapes plus a wall model; the FV has blocked cells only.
+  expect_error(
+      case_error(modified(full_case, "/cfd/lbm/bodies/1/semi_axes_m", {4.5, 0.0, 0.7}), full_case),
+      "/cfd/lbm/bodies/1/semi_axes_m/1", "0.0", "a number > 0 (m)");
+  expect_error(case_error(modified(full_case, "/cfd/lbm/bodies/1/radius_m", 0.4), full_case),
+               "/cfd/lbm/bodies/1/radius_m", "0.4",
+               "no \"radius_m\" key here: it belongs to a \"sphere\" (type is \"ellipsoid\")");
+  expect_error(
+      case_error(modified(full_case, "/cfd/lbm/bodies/0/semi_axes_m", {1.0, 1.0, 1.0}), full_case),
+      "/cfd/lbm/bodies/0/semi_axes_m", "[1.0,1.0,1.0]",
+      "no \"semi_axes_m\" key here: it belongs to an \"ellipsoid\" (type is \"sphere\")");
+  expect_error(case_error(modified(full_case, "/cfd/lbm/bodies/1/wall", "bouzidi"), full_case),
+               "/cfd/lbm/bodies/1/wall", "\"bouzidi\"",
+               "one of \"halfway-bounce-back\", \"interpolated-bounce-back\"");
+  expect_error(
+      case_error(modified(full_case, "/cfd/fv/bodies/0/wall", "halfway-bounce-back"), full_case),
+      "/cfd/fv/bodies/0/wall", "\"halfway-bounce-back\"",
+      "no \"wall\" key here: the finite-volume solver's bodies are blocked cells with no-slip "
+      "faces");
 }
 
 TEST(CaseErrors, UnreadableFile) {

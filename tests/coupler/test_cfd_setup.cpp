@@ -11,6 +11,7 @@
 #include "coupler/cfd_setup.hpp"
 #include "coupler/comprehensive_setup.hpp"
 #include "solvers/fv/fv_error.hpp"
+#include "solvers/lbm/lbm_error.hpp"
 #include "tests/coupler/coupler_test_support.hpp"
 
 using namespace rotorcouple;
@@ -269,6 +270,68 @@ TEST(CfdSetup, FvBodiesReachTheSolverAndABodyThatBlocksNoCellIsNamedByItsCasePoi
     EXPECT_EQ(e.location(), "/cfd/fv/bodies/1");
     EXPECT_EQ(e.value(), "box (40, -0.25, -0.9) .. (41, 0.25, -0.3) m");
     EXPECT_NE(e.expected().find("at least one cell centre"), std::string::npos) << e.what();
+  }
+}
+
+TEST(CfdSetup, LbmBodiesReachTheLatticeAndABodyThatHoldsNoCellIsNamedByItsCasePointer) {
+  // A hub sphere with an interpolated wall and a fuselage ellipsoid below the disk, case frame,
+  // metres.
+  const std::string lbm_block = R"({"solver": "lbm", "lbm": {"cells_per_radius": 4,
+      "domain_R": [4, 4, 6], "bodies": [
+        {"type": "sphere", "centre_m": [0.0, 0.0, 0.0], "radius_m": 0.3,
+         "wall": "interpolated-bounce-back"},
+        {"type": "ellipsoid", "centre_m": [0.0, 0.0, -0.6], "semi_axes_m": [1.2, 0.25, 0.3]}]}})";
+  const Case c = parse(case_text("cosine", lbm_block));
+  const lbm::DiskFlowSettings f = lbm_adapter_settings(c, lbm::DiskLoadMode::blade_element).flow;
+  ASSERT_EQ(f.bodies.size(), 2u);
+  const auto* sphere = std::get_if<lbm::Sphere>(&f.bodies[0].shape_m);
+  ASSERT_NE(sphere, nullptr);
+  EXPECT_EQ(sphere->radius, 0.3);
+  EXPECT_EQ(f.bodies[0].wall, lbm::SolidWall::InterpolatedBounceBack);
+  const auto* ellipsoid = std::get_if<lbm::Ellipsoid>(&f.bodies[1].shape_m);
+  ASSERT_NE(ellipsoid, nullptr);
+  EXPECT_EQ(ellipsoid->centre, (lbm::Vec3{0.0, 0.0, -0.6}));
+  EXPECT_EQ(ellipsoid->semi_axes, (lbm::Vec3{1.2, 0.25, 0.3}));
+  EXPECT_EQ(f.bodies[1].wall, lbm::SolidWall::HalfwayBounceBack);
+  EXPECT_EQ(f.bodies_file, setup_case_path.string());
+  EXPECT_EQ(f.bodies_location, "/cfd/lbm/bodies");
+
+  // The lattice's solid cells are those whose centres lie inside a body as the case states it.
+  const std::vector<airloads::RotorGeometry> rotors{c.rotors[0].geometry};
+  const airloads::FlowConditions flow = flow_conditions(c, c.flight.disk_angle_rad);
+  const lbm::ActuatorDiskFlow solid(f, flow, rotors, {300.0});
+  const lbm::GridSize n = solid.grid_size();
+  const double dx = solid.units().dx_m();
+  std::size_t solid_cells = 0;
+  for (int k = 0; k < n.nz; ++k) {
+    for (int j = 0; j < n.ny; ++j) {
+      for (int i = 0; i < n.nx; ++i) {
+        const Eigen::Vector3d x = solid.origin_m() + dx * Eigen::Vector3d(i, j, k);
+        const Eigen::Vector3d e =
+            (x - Eigen::Vector3d(0.0, 0.0, -0.6)).cwiseQuotient(Eigen::Vector3d(1.2, 0.25, 0.3));
+        const bool inside = x.norm() <= 0.3 || e.squaredNorm() <= 1.0;
+        solid_cells += inside ? 1 : 0;
+        EXPECT_EQ(!solid.solver().is_fluid({i, j, k}), inside) << i << " " << j << " " << k;
+      }
+    }
+  }
+  EXPECT_GT(solid_cells, 0u);
+
+  // A sphere moved out of the box holds no cell: known only once the lattice exists, and
+  // reported as the case's /cfd/lbm/bodies/0 in the case file.
+  std::string outside = lbm_block;
+  outside.replace(outside.find("[0.0, 0.0, 0.0]"), 15, "[40.0, 0.0, 0.0]");
+  const lbm::DiskFlowSettings lost =
+      lbm_adapter_settings(parse(case_text("cosine", outside)), lbm::DiskLoadMode::blade_element)
+          .flow;
+  try {
+    const lbm::ActuatorDiskFlow flow_with_lost_body(lost, flow, rotors, {300.0});
+    FAIL() << "a body outside the lattice was accepted";
+  } catch (const lbm::LbmInputError& e) {
+    EXPECT_EQ(e.file(), setup_case_path.string());
+    EXPECT_EQ(e.location(), "/cfd/lbm/bodies/0");
+    EXPECT_EQ(e.value(), "sphere at (40, 0, 0) m, radius 0.3 m");
+    EXPECT_NE(e.expected().find("at least one lattice cell centre"), std::string::npos) << e.what();
   }
 }
 

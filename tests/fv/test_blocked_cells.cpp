@@ -3,6 +3,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <string>
@@ -199,6 +200,15 @@ TEST(FvSolidBodies, MaskBlocksTheCellCentresInsideAndNamesABodyThatBlocksNothing
   EXPECT_THROW(
       solid_mask(grid, {SolidBox{Eigen::Vector3d(0.5, 0.1, 0.1), Eigen::Vector3d(0.4, 0.9, 0.9)}}),
       FvInputError);
+  // An ellipsoid about the cell centre (0.55, 0.45, 0.25) with semi-axes (0.21, 0.11, 0.05): on
+  // the row y = 0.45 the centres 0.35 .. 0.75 ((0.2/0.21)^2 = 0.91 <= 1), on y = 0.35 and 0.55
+  // ((0.1/0.11)^2 = 0.83) only x = 0.55 (0.83 + (0.1/0.21)^2 = 1.05 > 1), one layer in z: 7.
+  const SolidMask ellipsoid = solid_mask(
+      grid, {SolidEllipsoid{Eigen::Vector3d(0.55, 0.45, 0.25), Eigen::Vector3d(0.21, 0.11, 0.05)}});
+  EXPECT_EQ(std::count(ellipsoid.begin(), ellipsoid.end(), 1), 7);
+  EXPECT_THROW(solid_mask(grid, {SolidEllipsoid{Eigen::Vector3d(0.5, 0.5, 0.5),
+                                                Eigen::Vector3d(0.2, 0.0, 0.2)}}),
+               FvInputError);
 }
 
 }  // namespace
