@@ -327,6 +327,13 @@ std::string ActuatorDiskFlow::describe_boundaries() const {
     }
     s << '\n';
   }
+  for (std::size_t b = 0; b < body_ids_.size(); ++b) {
+    const DiskFlowBody& body = settings_.bodies[b];
+    s << "body " << b << ": " << describe(body.shape_m, "m") << ", "
+      << solver_->object_cells(body_ids_[b]) << " solid cells, "
+      << (body.wall == SolidWall::InterpolatedBounceBack ? "interpolated" : "half-way")
+      << " bounce-back\n";
+  }
   return s.str();
 }
 

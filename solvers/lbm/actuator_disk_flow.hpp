@@ -156,7 +156,8 @@ class ActuatorDiskFlow {
   const Eigen::Vector3d& origin_m() const { return origin_m_; }
   GridSize grid_size() const { return solver_->grid().size(); }
   Eigen::Vector3d lattice_coordinates(const Eigen::Vector3d& point_m) const;
-  // Face types and sponges chosen for the flight condition, one line per face.
+  // Face types and sponges chosen for the flight condition, one line per face, then one line
+  // per solid body.
   std::string describe_boundaries() const;
   // Number of lattice cells that carry disk force (after the last run or set_loads).
   std::size_t forced_cells() const;

@@ -235,6 +235,10 @@ TEST(ActuatorDiskFlow, BodiesAreSolidsAndTheDiskForceStaysWhole) {
   EXPECT_FALSE(flow.solver().is_fluid(cell_at(Eigen::Vector3d::Zero())));
   EXPECT_FALSE(flow.solver().is_fluid(cell_at(Eigen::Vector3d(0.5 * kR, 0.0, -0.5 * kR))));
   EXPECT_TRUE(flow.solver().is_fluid(cell_at(Eigen::Vector3d(0.7 * kR, 0.0, 0.0))));
+  const std::string described = flow.describe_boundaries();
+  EXPECT_NE(described.find("body 1: box (-0.8, -0.2, -0.7) m .. (1, 0.2, -0.3) m, "),
+            std::string::npos)
+      << described;
   const DiskFlowRun run = flow.run({state}, DiskLoadMode::uniform_thrust);
   // The disk cells inside the hub sphere are dropped (0.1 R root, 0.3 R hub) and the others
   // renormalised: the fluid receives -T along the shaft exactly (rounding only) with and without
