@@ -21,9 +21,10 @@ const std::vector<Command>& commands() {
        {1, 1, {"json"}, {"alpha-deg", "mach"}},
        run_airfoil},
       {"trim",
-       "trim CASE.json [--json]",
-       "comprehensive model alone: controls, flapping, CT, CQ, CP, FM, thrust, torque, power",
-       {1, 1, {"json"}, {}},
+       "trim CASE.json [--fixed-controls] [--json]",
+       "comprehensive model alone: controls, flapping, CT, CQ, CP, FM, thrust, torque, power "
+       "(--fixed-controls: at the case's controls, without its trim block)",
+       {1, 1, {"json", "fixed-controls"}, {}},
        run_trim},
       {"cfd",
        "cfd CASE.json [--output DIR] [--vtk FILE] [--json]",

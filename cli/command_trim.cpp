@@ -1,6 +1,7 @@
-// rotorcouple trim CASE.json [--json]
-// The comprehensive model and the trim alone (no CFD). Without a trim block the rotors are
-// evaluated at the controls the case gives; with one, the trim solver finds the controls.
+// rotorcouple trim CASE.json [--fixed-controls] [--json]
+// The comprehensive model and the trim alone (no CFD). Without a trim block, or with
+// --fixed-controls, the rotors are evaluated at the controls the case gives (rotors/*/controls,
+// the flight's disk angle); with one, the trim solver finds the controls.
 #include <chrono>
 #include <nlohmann/json.hpp>
 #include <numbers>
@@ -65,7 +66,7 @@ int run_trim(const Arguments& args, std::ostream& out, std::ostream& err) {
   result["rotors"] = nlohmann::json::array();
   std::vector<comprehensive::RotorSolution> solutions;
   bool converged = true;
-  if (c.trim && !c.trim->targets.empty()) {
+  if (c.trim && !c.trim->targets.empty() && !args.flag("fixed-controls")) {
     coupler::RotorTrimOutcome outcome = coupler::solve_rotor_trim(c, models);
     converged = outcome.result.converged;
     result["trim"] = trim_result_json(outcome.result);

@@ -106,3 +106,19 @@ TEST(Cli, TrimHoverMeetsTheThrustTarget) {
   EXPECT_TRUE(rotor.at("controls_deg").contains("collective"));
   EXPECT_TRUE(rotor.at("flap_deg").contains("coning"));
 }
+
+TEST(Cli, TrimWithFixedControlsEvaluatesTheCasesControls) {
+  // The same case at its given 8 deg collective, its trim block set aside: no "trim" result,
+  // the collective as given, and a thrust coefficient of the order of the measured 0.00459 (the
+  // model's over-prediction at this condition is documented in docs/comprehensive.md §8).
+  const CliRun r =
+      run_cli({"trim", source_dir().string() + "/examples/caradonna-tung/hover-8deg.json",
+               "--fixed-controls", "--json"});
+  ASSERT_EQ(r.status, 0) << r.err << r.out;
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_FALSE(j.contains("trim"));
+  const auto& rotor = j.at("rotors").at(0);
+  EXPECT_DOUBLE_EQ(rotor.at("controls_deg").at("collective").get<double>(), 8.0);
+  EXPECT_GT(rotor.at("CT").get<double>(), 0.00459);
+  EXPECT_LT(rotor.at("CT").get<double>(), 1.3 * 0.00459);
+}
