@@ -80,6 +80,59 @@ void lu_solve(const Eigen::MatrixXd& lu, const std::vector<Eigen::Index>& pivots
     subtract_scaled(x, m + j * n, x[j], j);
   }
 }
+
+// The inverse of a small dense matrix by Gauss–Jordan elimination with partial pivoting (Higham,
+// Accuracy and Stability of Numerical Algorithms, 2nd ed. 2002, §14.4). Each elimination step is
+// a rank-1 update of whole columns of [A | X], independent across the columns, so the loops
+// vectorise; the substitutions with LU factors (lu_solve) wait on one another. `a` is
+// overwritten; `work` (size >= n) holds the column of multipliers, which the updated columns
+// cannot overlap (subtract_scaled).
+void gauss_jordan_inverse(Eigen::MatrixXd& a, Eigen::MatrixXd& inverse, Eigen::VectorXd& work) {
+  const Eigen::Index n = a.rows();
+  inverse.setIdentity(n, n);
+  double* const m = a.data();
+  double* const x = inverse.data();
+  double* const l = work.data();
+  for (Eigen::Index k = 0; k < n; ++k) {
+    double* const column_k = m + k * n;
+    Eigen::Index p = k;
+    double largest = std::fabs(column_k[k]);
+    for (Eigen::Index i = k + 1; i < n; ++i) {
+      const double v = std::fabs(column_k[i]);
+      if (v > largest) {
+        largest = v;
+        p = i;
+      }
+    }
+    if (column_k[p] == 0.0) {
+      throw ComprehensiveSolveError("finite-state inflow: singular step matrix (L + h K^-1 V)");
+    }
+    if (p != k) {
+      for (Eigen::Index j = k; j < n; ++j)
+        std::swap(m[k + j * n], m[p + j * n]);
+      for (Eigen::Index j = 0; j < n; ++j)
+        std::swap(x[k + j * n], x[p + j * n]);
+    }
+    // Row k divided by the pivot, then row i -= a_ik row k for every i != k (l_k = 0 leaves row
+    // k, whose new entry is stored after the column's vector update: storing it first would make
+    // the update's vector load wait on a scalar store it cannot forward from).
+    const double inv = 1.0 / column_k[k];
+    for (Eigen::Index i = 0; i < n; ++i)
+      l[i] = column_k[i];
+    l[k] = 0.0;
+    for (Eigen::Index j = k + 1; j < n; ++j) {
+      const double akj = m[k + j * n] * inv;
+      subtract_scaled(m + j * n, l, akj, n);
+      m[k + j * n] = akj;
+    }
+    for (Eigen::Index j = 0; j < n; ++j) {
+      const double xkj = x[k + j * n] * inv;
+      if (xkj == 0.0) continue;
+      subtract_scaled(x + j * n, l, xkj, n);
+      x[k + j * n] = xkj;
+    }
+  }
+}
 }  // namespace
 
 FiniteStateInflow::FiniteStateInflow(Dynamics dynamics, const InflowOptions& options)
@@ -113,6 +166,7 @@ void FiniteStateInflow::add_block(const Eigen::VectorXd& apparent_mass,
   block.stage.setZero(block.size);
   block.shift.setZero(block.size);
   block.multipliers.setZero(block.size);
+  block.inverse.setZero(block.size, block.size);
   blocks_.push_back(std::move(block));
 
   const Eigen::Index n = y_.size() + apparent_mass.size();
@@ -339,36 +393,35 @@ void FiniteStateInflow::rotating_forces(const BladeLoads& loads, double t, doubl
   }
 }
 
-void FiniteStateInflow::step(double h, const Eigen::VectorXd& g_half,
-                             const Eigen::VectorXd& g_gamma, const Eigen::VectorXd& g_end) {
-  const OperatingCondition& c = operating_condition();
-  // 1. Predict the midpoint by an implicit-Euler half step with V, X at the step's start: accurate
-  //    to O(h²), enough to freeze V and X at the midpoint without losing second order. Blocks
-  //    without weight in the mass-flow mean are skipped (their half_ entries are not read).
-  {
-    const MassFlow flow = mass_flow(c, mass_flow_mean(y_));
-    for (Block& b : blocks_) {
-      // Only the blocks that carry the mean inflow matter for the prediction.
-      if (mass_mean_.segment(b.offset, b.size).isZero(0.0)) continue;
-      assemble_influence(static_cast<std::size_t>(&b - blocks_.data()), flow.tan_half_skew, b.L);
-      b.system = b.L;
-      for (Eigen::Index k = 0; k < b.size; ++k) {
-        const double v = b.total_flow(k) > 0.5 ? flow.total : flow.perturbation;
-        const double inv_mass = 1.0 / mass_(b.offset + k);
-        b.shift(k) = 0.5 * h * v * inv_mass;
-        b.system(k, k) += b.shift(k);
-        b.rhs(k) = y_(b.offset + k) + 0.5 * h * g_half(b.offset + k) * inv_mass;
-      }
-      lu_factor(b.system, b.pivots, b.multipliers);
-      b.z = b.rhs;
-      lu_solve(b.system, b.pivots, b.z);
-      // L z = (L + D) z - D z = rhs - D z: no product with L.
-      half_.segment(b.offset, b.size) = b.rhs - b.shift.cwiseProduct(b.z);
+double FiniteStateInflow::predict_midpoint(double span, const Eigen::VectorXd& g) {
+  // Implicit Euler over span/2 with V, X at the start: accurate to O(span²), enough to freeze V
+  // and X at the midpoint without losing second order. Blocks without weight in the mass-flow
+  // mean are skipped (their half_ entries are not read).
+  held_.factored_h = 0.0;  // the blocks' factors are overwritten
+  const MassFlow flow = mass_flow(operating_condition(), mass_flow_mean(y_));
+  for (Block& b : blocks_) {
+    if (mass_mean_.segment(b.offset, b.size).isZero(0.0)) continue;
+    assemble_influence(static_cast<std::size_t>(&b - blocks_.data()), flow.tan_half_skew, b.L);
+    b.system = b.L;
+    for (Eigen::Index k = 0; k < b.size; ++k) {
+      const double v = b.total_flow(k) > 0.5 ? flow.total : flow.perturbation;
+      const double inv_mass = 1.0 / mass_(b.offset + k);
+      b.shift(k) = 0.5 * span * v * inv_mass;
+      b.system(k, k) += b.shift(k);
+      b.rhs(k) = y_(b.offset + k) + 0.5 * span * g(b.offset + k) * inv_mass;
     }
+    lu_factor(b.system, b.pivots, b.multipliers);
+    b.z = b.rhs;
+    lu_solve(b.system, b.pivots, b.z);
+    // L z = (L + D) z - D z = rhs - D z: no product with L.
+    half_.segment(b.offset, b.size) = b.rhs - b.shift.cwiseProduct(b.z);
   }
-  // 2. SDIRK2 on K ẏ + V L^{-1} y = g with V, X at the predicted midpoint. With y = L z each stage
-  //    is (L + hγ K^{-1}V) z = rhs; one factorisation per block serves both stages.
-  const MassFlow flow = mass_flow(c, mass_flow_mean(half_));
+  return mass_flow_mean(half_);
+}
+
+void FiniteStateInflow::factor_stages(double h, const MassFlow& flow, bool invert) {
+  // SDIRK2 on K ẏ + V L^{-1} y = g with V, X frozen. With y = L z each stage is
+  // (L + hγ K^{-1}V) z = rhs; one factorisation per block serves both stages.
   const double hg = h * kGamma;
   for (Block& b : blocks_) {
     assemble_influence(static_cast<std::size_t>(&b - blocks_.data()), flow.tan_half_skew, b.L);
@@ -378,9 +431,53 @@ void FiniteStateInflow::step(double h, const Eigen::VectorXd& g_half,
       b.shift(k) = hg * v / mass_(b.offset + k);
       b.system(k, k) += b.shift(k);
     }
-    lu_factor(b.system, b.pivots, b.multipliers);
+    if (invert) {
+      gauss_jordan_inverse(b.system, b.inverse, b.multipliers);
+    } else {
+      lu_factor(b.system, b.pivots, b.multipliers);
+    }
   }
+}
+
+void FiniteStateInflow::step(double h, const Eigen::VectorXd& g_half,
+                             const Eigen::VectorXd& g_gamma, const Eigen::VectorXd& g_end) {
+  const OperatingCondition& c = operating_condition();
+  if (held_.valid && c.advance_ratio == held_.condition.advance_ratio &&
+      c.freestream_inflow_ratio == held_.condition.freestream_inflow_ratio) {
+    // Held mass flow: the window's factors and inverses serve every step of length h.
+    if (held_.factored_h != h) {
+      factor_stages(h, held_.flow, true);
+      held_.factored_h = h;
+    }
+    stages(h, g_gamma, g_end);
+    return;
+  }
+  // V, X at the step's midpoint, predicted from the start with the forces at the midpoint.
+  const MassFlow flow = mass_flow(c, predict_midpoint(h, g_half));
+  factor_stages(h, flow, false);
   stages(h, g_gamma, g_end);
+}
+
+void FiniteStateInflow::hold_mass_flow(double window_rad, const BladeLoads& loads) {
+  if (!std::isfinite(window_rad) || window_rad <= 0.0) {
+    throw InflowInputError("", "hold_mass_flow window_rad", std::to_string(window_rad),
+                           "an azimuth window > 0 (rad)");
+  }
+  check_loads(loads);
+  if (dynamics_ != Dynamics::dynamic) return;
+  // The forces of the window's start loads at its midpoint time (the blades turned through
+  // half the window if the loads rotate), as a step's predictor takes them.
+  if (loads.rotating) {
+    prepare_rotating(loads);
+    rotating_forces(loads, 0.5 * window_rad, window_rad, forces_half_);
+  } else {
+    compute_forces(loads, forces_half_);
+  }
+  const double nu = predict_midpoint(window_rad, forces_half_);
+  held_.valid = true;
+  held_.condition = operating_condition();
+  held_.flow = mass_flow(held_.condition, nu);
+  held_.factored_h = 0.0;
 }
 
 void FiniteStateInflow::stages(double h, const Eigen::VectorXd& g_gamma,
@@ -389,12 +486,21 @@ void FiniteStateInflow::stages(double h, const Eigen::VectorXd& g_gamma,
   // K^{-1}g(t + h) (k1 = (Y1 - y0)/(hγ)); the result is the last stage.
   const double hg = h * kGamma;
   const double ratio = (1.0 - kGamma) / kGamma;
+  // z = (L + D)^{-1} rhs: by the held mass flow's explicit inverse, else by the LU factors.
+  const bool by_inverse = held_.valid && held_.factored_h == h;
+  const auto solve_stage = [by_inverse](Block& b) {
+    if (by_inverse) {
+      b.z.noalias() = b.inverse * b.rhs;
+    } else {
+      b.z = b.rhs;
+      lu_solve(b.system, b.pivots, b.z);
+    }
+  };
   for (Block& b : blocks_) {
     b.y0 = y_.segment(b.offset, b.size);
     for (Eigen::Index k = 0; k < b.size; ++k)
       b.rhs(k) = b.y0(k) + hg * g_gamma(b.offset + k) / mass_(b.offset + k);
-    b.z = b.rhs;
-    lu_solve(b.system, b.pivots, b.z);
+    solve_stage(b);
     // Y = L z = (L + D) z - D z = rhs - D z (D = hγ K^{-1}V, the system's diagonal shift): the
     // same stage value without the product with L.
     b.stage = b.rhs - b.shift.cwiseProduct(b.z);  // Y1
@@ -402,8 +508,7 @@ void FiniteStateInflow::stages(double h, const Eigen::VectorXd& g_gamma,
       b.rhs(k) =
           b.y0(k) + ratio * (b.stage(k) - b.y0(k)) + hg * g_end(b.offset + k) / mass_(b.offset + k);
     }
-    b.z = b.rhs;
-    lu_solve(b.system, b.pivots, b.z);
+    solve_stage(b);
     y_.segment(b.offset, b.size) = b.rhs - b.shift.cwiseProduct(b.z);
   }
 }

@@ -17,7 +17,9 @@
 //            the lines at their azimuths of that time, the loads interpolated linearly between the
 //            start and end of the step. Harmonic m of held loads would lag the blades by m dpsi/2,
 //            which for the blade-passage harmonics of a two-bladed rotor (m = 8 at 72 steps:
-//            40 deg) distorts the inflow at the blades.
+//            40 deg) distorts the inflow at the blades. With a held mass flow (hold_mass_flow)
+//            V and X are frozen at the predicted midpoint of a window of several steps instead
+//            (second order in the window length: the exponential midpoint rule's argument).
 
 #include <Eigen/Core>
 #include <vector>
@@ -41,6 +43,13 @@ class FiniteStateInflow : public InflowModel {
   // so V and X stay second-order accurate). Otherwise the same as advance().
   void advance_corrector(double dpsi_rad, const BladeLoads& loads) override;
   bool rotating_loads_supported() const noexcept override { return dynamics_ == Dynamics::dynamic; }
+  // Held mass flow (InflowModel::hold_mass_flow): the window's midpoint ν is predicted like a
+  // step's, by an implicit-Euler half window with V, X at the current state, and the stage
+  // matrices at that ν are inverted once per step length h (Gauss–Jordan), so that
+  // each SDIRK stage of the window's steps is a matrix-vector product (the substitutions of a
+  // 20 × 20 LU are latency bound; the product vectorises).
+  void hold_mass_flow(double window_rad, const BladeLoads& loads) override;
+  void release_mass_flow() override { held_.valid = false; }
   void solve_steady(const BladeLoads& loads) override;
   double mean_induced_inflow_ratio() const override { return area_mean_.dot(y_); }
   MassFlow current_mass_flow() const override;
@@ -48,7 +57,10 @@ class FiniteStateInflow : public InflowModel {
   std::size_t state_size() const noexcept override { return static_cast<std::size_t>(y_.size()); }
   void get_state(std::span<double> out) const override;
   void set_state(std::span<const double> state) override;
-  void reset() override { y_.setZero(); }
+  void reset() override {
+    y_.setZero();
+    held_.valid = false;
+  }
 
   Dynamics dynamics() const noexcept { return dynamics_; }
   const Eigen::VectorXd& states() const noexcept { return y_; }
@@ -101,6 +113,7 @@ class FiniteStateInflow : public InflowModel {
     Eigen::VectorXd z, rhs, y0, stage;
     Eigen::VectorXd shift;        // the diagonal D of the factorised system L + D (D = c K^{-1}V)
     Eigen::VectorXd multipliers;  // work of the factorisation
+    Eigen::MatrixXd inverse;      // (L + D)^{-1} while a held mass flow's inverse is current
   };
 
   double mass_flow_mean(const Eigen::VectorXd& y) const { return mass_mean_.dot(y); }
@@ -108,9 +121,15 @@ class FiniteStateInflow : public InflowModel {
   void steady_at(double nu, const Eigen::VectorXd& g, Eigen::VectorXd& y) const;
   void steady_into(const Eigen::VectorXd& forces, Eigen::VectorXd& y) const;
   // One SDIRK2 step of size h with the forces at the predicted midpoint (g_half) and at the
-  // stage times t + γh (g_gamma) and t + h (g_end).
+  // stage times t + γh (g_gamma) and t + h (g_end); with a held mass flow g_half is not used.
   void step(double h, const Eigen::VectorXd& g_half, const Eigen::VectorXd& g_gamma,
             const Eigen::VectorXd& g_end);
+  // Implicit-Euler step of length span/2 from y_ with V, X at y_ and the forces g into half_
+  // (only the blocks that carry the mass-flow mean); returns the mass-flow mean of half_.
+  double predict_midpoint(double span, const Eigen::VectorXd& g);
+  // Factorises the stage matrices L(X) + hγ K^{-1}V of every block for the mass flow `flow`, or
+  // with `invert` forms their inverses instead (Block::inverse, by Gauss–Jordan elimination).
+  void factor_stages(double h, const MassFlow& flow, bool invert);
   // The two SDIRK2 stages with the factors and influence matrices held in the blocks.
   void stages(double h, const Eigen::VectorXd& g_gamma, const Eigen::VectorXd& g_end);
   // Projections of the lines of rotating loads into start_projection_ / end_projection_.
@@ -146,6 +165,14 @@ class FiniteStateInflow : public InflowModel {
     Eigen::VectorXd start;
     OperatingCondition condition{};
   } last_step_;
+  // The held mass flow (hold_mass_flow) and the step length its stage matrices were inverted
+  // for (0: not yet; any factorisation of the blocks in between resets it).
+  struct HeldMassFlow {
+    bool valid = false;
+    MassFlow flow{};
+    OperatingCondition condition{};
+    double factored_h = 0.0;
+  } held_;
 };
 
 }  // namespace rotorcouple::comprehensive

@@ -177,6 +177,19 @@ class InflowModel {
   virtual void advance_corrector(double dpsi_rad, const BladeLoads& loads) {
     advance(dpsi_rad, loads);
   }
+  // Dynamic finite-state models: from now on advance() takes its mass-flow parameters and wake
+  // skew (V, X) not at each step's own predicted midpoint but at the midpoint of a window of
+  // `window_rad` starting at the current state, predicted here with the loads (rotating as in
+  // advance()) held over the window; the steps of the window then share one factorisation of
+  // each stage matrix. Second order in the window length like the per-step freeze
+  // (docs/comprehensive.md §5). Lasts until the next hold_mass_flow, release_mass_flow,
+  // set_operating_condition or reset. Other models: no effect.
+  virtual void hold_mass_flow(double window_rad, const BladeLoads& loads) {
+    static_cast<void>(window_rad);
+    static_cast<void>(loads);
+  }
+  // Back to each step's own midpoint mass flow.
+  virtual void release_mass_flow() {}
   // True if advance() integrates the forcing of rotating loads (BladeLoads::rotating); the other
   // models take the loads at the given azimuths and ignore the flag.
   virtual bool rotating_loads_supported() const noexcept { return false; }

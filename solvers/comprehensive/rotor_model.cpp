@@ -752,6 +752,16 @@ class PeriodicSolver {
     // end-of-step loads); the others take lines at fixed azimuths (the trapezoidal pair below).
     const bool rotating = inflow_->rotating_loads_supported();
     const std::span<const double> start_azimuths(forcing_azimuths_.data(), n_lines);
+    // Mass flow held over a window of steps (ComprehensiveSettings::mass_flow_window_steps),
+    // predicted from the window's first step; windows restart with every revolution.
+    const int window =
+        std::min(settings_.mass_flow_window_steps, std::max(settings_.azimuth_steps / 12, 1));
+    if (window > 1 && static_cast<int>(std::lround(psi / h)) % window == 0) {
+      const int remaining = settings_.azimuth_steps - static_cast<int>(std::lround(psi / h));
+      inflow_->hold_mass_flow(
+          h * std::min(window, remaining),
+          {start_azimuths, std::span<const double>(start.data(), line_block), 1.0, rotating});
+    }
     inflow_->get_state(x_start_);
     inflow_->advance(
         h, {start_azimuths, std::span<const double>(start.data(), line_block), 1.0, rotating});

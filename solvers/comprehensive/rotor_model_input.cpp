@@ -56,6 +56,9 @@ void validate(const ComprehensiveSettings& s) {
           "at least 2 revolutions (periodicity compares two)");
   require(s.acceleration_depth >= 0 && s.acceleration_depth <= 10, "/acceleration_depth",
           std::to_string(s.acceleration_depth), "0 (plain march) to 10 revolutions");
+  require(s.mass_flow_window_steps >= 1 && s.mass_flow_window_steps <= s.azimuth_steps,
+          "/mass_flow_window_steps", std::to_string(s.mass_flow_window_steps),
+          "1 (each step's own midpoint) to azimuth_steps steps");
 }
 
 void validate(const FlightCondition& f) {

@@ -108,6 +108,14 @@ struct ComprehensiveSettings {
   // continues with the secant pairs of the response it came from
   // (RotorState::acceleration_history).
   int acceleration_depth = 8;
+  // Finite-state dynamic inflow: the mass-flow parameters and wake skew (V, X) are frozen over
+  // windows of this many azimuth steps, at each window's predicted midpoint
+  // (InflowModel::hold_mass_flow; docs/comprehensive.md §5), instead of at each step's own
+  // midpoint (1). Second order in the window length, so the periodic response tends to the same
+  // solution as the step shrinks; the steps of a window share one factorisation. A window is
+  // never longer than 30 deg (N_psi/12 steps; the N_b/rev variation of the mean inflow of a
+  // 4-bladed rotor has a 90 deg period).
+  int mass_flow_window_steps = 6;
   // Steady periodic flight with identical blades (each on its own hinges): blade b at azimuth
   // psi moves as blade 1 did at psi + 2 pi b/N_b, so only blade 1 is integrated and the other
   // blades' loads (which drive the inflow) are blade 1's at their azimuths, the most recent ones

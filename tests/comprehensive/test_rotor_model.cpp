@@ -332,6 +332,15 @@ TEST(RotorModel, RejectsBadInput) {
     EXPECT_EQ(error.location(), "/azimuth_steps");
     EXPECT_EQ(error.value(), "4");
   }
+  settings = ComprehensiveSettings{};
+  settings.mass_flow_window_steps = 0;
+  try {
+    const RotorModel model(rotor.input(), settings);
+    FAIL() << "a mass-flow window of 0 steps accepted";
+  } catch (const ComprehensiveInputError& error) {
+    EXPECT_EQ(error.location(), "/mass_flow_window_steps");
+    EXPECT_EQ(error.value(), "0");
+  }
   RotorModelInput in = rotor.input();
   in.geometry.sections[1].airfoil = "sc1095";
   try {
