@@ -539,6 +539,14 @@ ComprehensiveSettings read_comprehensive(std::optional<JsonObjectReader> in) {
   s.max_revolutions =
       static_cast<int>(in->optional_integer("max_revolutions", 50, IntegerRange::closed(1, 10000),
                                             "revolutions allowed to reach the periodic solution"));
+  s.mass_flow_window_steps = static_cast<int>(in->optional_integer(
+      "mass_flow_window_steps", 6, IntegerRange::closed(1, 3600),
+      "finite-state inflow: azimuth steps over which the mass-flow parameters are held (at most "
+      "30 deg are used; 1: each step's own)"));
+  if (s.mass_flow_window_steps > s.azimuth_steps)
+    in->fail("mass_flow_window_steps",
+             "at most azimuth_steps = " + std::to_string(s.azimuth_steps) +
+                 " (a window lies within one revolution)");
   in->finish();
   return s;
 }

@@ -144,6 +144,9 @@ struct ComprehensiveSettings {
   RadialSpacing radial_spacing = RadialSpacing::uniform;
   double periodic_tolerance_rad = 0.0;  // change of the blade motion between revolutions
   int max_revolutions = 50;
+  // Finite-state dynamic inflow: V and X held over windows of this many steps (at most 30 deg);
+  // 1: each step's own midpoint (comprehensive::ComprehensiveSettings).
+  int mass_flow_window_steps = 6;
 };
 
 // ---- trim -------------------------------------------------------------------------------------

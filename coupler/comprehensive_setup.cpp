@@ -71,6 +71,7 @@ comprehensive::ComprehensiveSettings comprehensive_settings(const Case& c) {
   out.inflow_options.radial_functions = s.peters_he.radial_functions;
   if (s.periodic_tolerance_rad > 0.0) out.periodic_tolerance = s.periodic_tolerance_rad;
   out.max_revolutions = s.max_revolutions;
+  out.mass_flow_window_steps = s.mass_flow_window_steps;
   return out;
 }
 

@@ -17,6 +17,7 @@
 
 #include "airloads/angle_units.hpp"
 #include "coupler/case.hpp"
+#include "coupler/comprehensive_setup.hpp"
 #include "tests/coupler/coupler_test_support.hpp"
 
 using namespace rotorcouple::coupler;
@@ -175,6 +176,8 @@ TEST(CaseLoading, FullCaseReadsEveryOption) {
   EXPECT_EQ(c.comprehensive.peters_he.harmonics, 2);
   EXPECT_EQ(c.comprehensive.peters_he.radial_functions, 3);
   EXPECT_EQ(c.comprehensive.radial_spacing, RadialSpacing::cosine);
+  EXPECT_EQ(c.comprehensive.mass_flow_window_steps, 4);
+  EXPECT_EQ(rotorcouple::coupler::comprehensive_settings(c).mass_flow_window_steps, 4);
   ASSERT_TRUE(c.trim.has_value());
   EXPECT_EQ(c.trim->solver, TrimSolver::ipopt);
   EXPECT_EQ(c.trim->objective, TrimObjective::minimum_power);
@@ -496,6 +499,17 @@ TEST(CaseErrors, BodiesAreCheckedShapeByShape) {
       "/cfd/fv/bodies/0/wall", "\"halfway-bounce-back\"",
       "no \"wall\" key here: the finite-volume solver's bodies are blocked cells with no-slip "
       "faces");
+}
+
+TEST(CaseErrors, MassFlowWindowLiesWithinARevolution) {
+  // full.json: 36 azimuth steps.
+  expect_error(
+      case_error(modified(full_case, "/comprehensive/mass_flow_window_steps", 40), full_case),
+      "/comprehensive/mass_flow_window_steps", "40",
+      "at most azimuth_steps = 36 (a window lies within one revolution)");
+  expect_error(
+      case_error(modified(full_case, "/comprehensive/mass_flow_window_steps", 0), full_case),
+      "/comprehensive/mass_flow_window_steps", "0", "an integer in [1, 3600]");
 }
 
 TEST(CaseErrors, UnreadableFile) {
