@@ -151,4 +151,19 @@ inline airloads::FlowConditions sea_level(
   return c;
 }
 
+// Area mean of the exchange-grid inflow over the stations from r_min_R outward (weights r dr on
+// the uniform grid): the disk away from the hub, whose sampling points inside a hub body see the
+// air at rest (the bodies-in-hover tests of both solvers).
+inline double outboard_mean_inflow(const airloads::RotorDiskResult& result, double r_min_R) {
+  const airloads::DiskGrid& grid = result.inflow.grid;
+  double sum = 0.0, weight = 0.0;
+  for (std::size_t i = 0; i < grid.n_r(); ++i) {
+    const double r = grid.r_R(i);
+    if (r < r_min_R) continue;
+    sum += r * result.inflow.inflow_ratio.row(static_cast<Eigen::Index>(i)).mean();
+    weight += r;
+  }
+  return sum / weight;
+}
+
 }  // namespace rotorcouple::test

@@ -13,21 +13,6 @@
 namespace rotorcouple::fv {
 namespace {
 
-// Area mean of the exchange-grid inflow over the stations from r_min_R outward (weights r dr on
-// the uniform grid): the disk away from the hub, whose sampling points inside the hub sphere see
-// the body's zero velocity.
-double outboard_mean_inflow(const airloads::RotorDiskResult& result, double r_min_R) {
-  const airloads::DiskGrid& grid = result.inflow.grid;
-  double sum = 0.0, weight = 0.0;
-  for (std::size_t i = 0; i < grid.n_r(); ++i) {
-    const double r = grid.r_R(i);
-    if (r < r_min_R) continue;
-    sum += r * result.inflow.inflow_ratio.row(static_cast<Eigen::Index>(i)).mean();
-    weight += r;
-  }
-  return sum / weight;
-}
-
 struct HoverBodyRun {
   DiskFlowRun run;
   double outboard_inflow_ratio = 0.0;
@@ -52,7 +37,7 @@ HoverBodyRun run_hover_with_bodies(const std::vector<SolidBody>& bodies) {
   ActuatorDiskFlow flow(s, test::sea_level(), {geometry}, {T});
   HoverBodyRun out;
   out.run = flow.run({state}, DiskLoadMode::uniform_thrust);
-  out.outboard_inflow_ratio = outboard_mean_inflow(out.run.rotors[0], 0.3);
+  out.outboard_inflow_ratio = test::outboard_mean_inflow(out.run.rotors[0], 0.3);
   const FlowSolver& solver = flow.solver();
   for (int k = 0; k < solver.grid().n(2); ++k)
     for (int j = 0; j < solver.grid().n(1); ++j)

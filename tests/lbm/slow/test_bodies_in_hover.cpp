@@ -19,21 +19,6 @@ constexpr double kR = 1.0;
 constexpr double kOmega = 100.0;  // tip speed 100 m/s
 constexpr double kVh = 5.0;       // hover induced velocity of momentum theory, lambda_h = 0.05
 
-// Area mean of the exchange-grid inflow over the stations from r_min_R outward (weights r dr on
-// the uniform grid): the disk away from the hub, whose sampling points inside the hub sphere see
-// the body's air at rest.
-double outboard_mean_inflow(const airloads::RotorDiskResult& result, double r_min_R) {
-  const airloads::DiskGrid& grid = result.inflow.grid;
-  double sum = 0.0, weight = 0.0;
-  for (std::size_t i = 0; i < grid.n_r(); ++i) {
-    const double r = grid.r_R(i);
-    if (r < r_min_R) continue;
-    sum += r * result.inflow.inflow_ratio.row(static_cast<Eigen::Index>(i)).mean();
-    weight += r;
-  }
-  return sum / weight;
-}
-
 struct HoverBodyRun {
   DiskFlowRun run;
   double outboard_inflow_ratio = 0.0;
@@ -57,7 +42,7 @@ HoverBodyRun run_hover(const std::vector<DiskFlowBody>& bodies, double thrust_N)
   out.run = flow.run({test::disk_state(g, grid, kOmega, thrust_N)}, DiskLoadMode::uniform_thrust);
   std::printf("  %s (%lld steps, %.1f s, %zu forced cells)\n", out.run.message.c_str(),
               static_cast<long long>(out.run.steps), out.run.wall_time_s, flow.forced_cells());
-  out.outboard_inflow_ratio = outboard_mean_inflow(out.run.rotors[0], 0.3);
+  out.outboard_inflow_ratio = test::outboard_mean_inflow(out.run.rotors[0], 0.3);
   for (const CellForce& f : flow.solver().forces())
     out.applied_force_z_N += flow.units().cell_force_to_physical(f.force[2]);
   out.body_speed_m_s = flow.velocity_m_s(Eigen::Vector3d(0.2 * kR, 0.0, -0.425 * kR)).norm();
