@@ -323,6 +323,7 @@ void FiniteStateInflow::advance(double dpsi_rad, const BladeLoads& loads) {
   last_step_.dpsi_rad = dpsi_rad;
   last_step_.condition = operating_condition();
   last_step_.valid = substeps == 1;
+  last_step_.factors = false;
   if (!rotating) {
     for (int s = 0; s < substeps; ++s)
       step(h, forces_, forces_, forces_);
@@ -330,23 +331,34 @@ void FiniteStateInflow::advance(double dpsi_rad, const BladeLoads& loads) {
   }
   // Rotating loads: project each line once, then form the forces at the stage times with the
   // lines at their azimuths of that time (and the loads interpolated in time).
+  // A single step keeps the lines' azimuth factors at its stage times for its corrector, and a
+  // step under a held mass flow needs no forces at its midpoint.
   prepare_rotating(loads);
+  const Eigen::Index keep = substeps == 1 ? 0 : -1;
   for (int s = 0; s < substeps; ++s) {
     const double t = h * s;
-    rotating_forces(loads, t + 0.5 * h, dpsi_rad, forces_half_);
-    rotating_forces(loads, t + kGamma * h, dpsi_rad, forces_gamma_);
-    rotating_forces(loads, t + h, dpsi_rad, forces_end_);
+    if (!held_mass_flow_applies()) rotating_forces(loads, t + 0.5 * h, dpsi_rad, forces_half_);
+    rotating_forces(loads, t + kGamma * h, dpsi_rad, forces_gamma_, keep);
+    rotating_forces(loads, t + h, dpsi_rad, forces_end_, keep < 0 ? keep : 1);
     step(h, forces_half_, forces_gamma_, forces_end_);
+  }
+  if (keep == 0) {
+    last_step_.factors = true;
+    last_step_.azimuths.assign(loads.azimuth_rad.begin(), loads.azimuth_rad.end());
   }
 }
 
 void FiniteStateInflow::prepare_rotating(const BladeLoads& loads) {
   const Eigen::Index n_p = line_projection_size();
   const auto lines = static_cast<Eigen::Index>(loads.azimuth_rad.size());
-  if (start_projection_.rows() != n_p || start_projection_.cols() != lines) {
+  if (start_projection_.rows() != n_p || start_projection_.cols() != lines ||
+      cached_loads_.rows() != static_cast<Eigen::Index>(n_stations())) {
     start_projection_.resize(n_p, lines);
     end_projection_.resize(n_p, lines);
     line_projection_.resize(n_p);
+    line_factors_.resize(azimuth_factor_size());
+    step_factors_.resize(azimuth_factor_size(), 2 * lines);
+    last_step_.factors = false;
     cached_loads_.resize(static_cast<Eigen::Index>(n_stations()), 3 * lines);
     cached_projections_.resize(n_p, 3 * lines);
     cached_count_ = 0;
@@ -378,19 +390,32 @@ void FiniteStateInflow::project_cached(std::span<const double> f, Eigen::Ref<Eig
 }
 
 void FiniteStateInflow::rotating_forces(const BladeLoads& loads, double t, double dpsi,
-                                        Eigen::VectorXd& g) {
+                                        Eigen::VectorXd& g, Eigen::Index slot, bool reuse) {
   g.setZero();
   const bool has_end = !loads.thrust_per_span_end.empty();
   const double w = has_end ? t / dpsi : 0.0;
-  for (Eigen::Index b = 0; b < start_projection_.cols(); ++b) {
+  const Eigen::Index lines = start_projection_.cols();
+  for (Eigen::Index b = 0; b < lines; ++b) {
     if (has_end) {
       line_projection_ = (1.0 - w) * start_projection_.col(b) + w * end_projection_.col(b);
     } else {
       line_projection_ = start_projection_.col(b);
     }
-    add_line_forces(line_projection_, loads.azimuth_rad[static_cast<std::size_t>(b)] + t,
-                    loads.blades_per_line, g);
+    if (slot < 0) {
+      azimuth_factors(loads.azimuth_rad[static_cast<std::size_t>(b)] + t, line_factors_);
+      add_line_forces(line_projection_, line_factors_, loads.blades_per_line, g);
+      continue;
+    }
+    auto column = step_factors_.col(slot * lines + b);
+    if (!reuse) azimuth_factors(loads.azimuth_rad[static_cast<std::size_t>(b)] + t, column);
+    add_line_forces(line_projection_, column, loads.blades_per_line, g);
   }
+}
+
+bool FiniteStateInflow::held_mass_flow_applies() const {
+  const OperatingCondition& c = operating_condition();
+  return held_.valid && c.advance_ratio == held_.condition.advance_ratio &&
+         c.freestream_inflow_ratio == held_.condition.freestream_inflow_ratio;
 }
 
 double FiniteStateInflow::predict_midpoint(double span, const Eigen::VectorXd& g) {
@@ -442,8 +467,7 @@ void FiniteStateInflow::factor_stages(double h, const MassFlow& flow, bool inver
 void FiniteStateInflow::step(double h, const Eigen::VectorXd& g_half,
                              const Eigen::VectorXd& g_gamma, const Eigen::VectorXd& g_end) {
   const OperatingCondition& c = operating_condition();
-  if (held_.valid && c.advance_ratio == held_.condition.advance_ratio &&
-      c.freestream_inflow_ratio == held_.condition.freestream_inflow_ratio) {
+  if (held_mass_flow_applies()) {
     // Held mass flow: the window's factors and inverses serve every step of length h.
     if (held_.factored_h != h) {
       factor_stages(h, held_.flow, true);
@@ -528,8 +552,14 @@ void FiniteStateInflow::advance_corrector(double dpsi_rad, const BladeLoads& loa
   check_loads(loads);
   if (loads.rotating) {
     prepare_rotating(loads);
-    rotating_forces(loads, kGamma * dpsi_rad, dpsi_rad, forces_gamma_);
-    rotating_forces(loads, dpsi_rad, dpsi_rad, forces_end_);
+    // The predictor's azimuth factors serve when its lines started at the same azimuths (its
+    // stage times t + γh and t + h are the corrector's: one step, h = dpsi).
+    const bool same_lines =
+        last_step_.factors && std::equal(loads.azimuth_rad.begin(), loads.azimuth_rad.end(),
+                                         last_step_.azimuths.begin(), last_step_.azimuths.end());
+    rotating_forces(loads, kGamma * dpsi_rad, dpsi_rad, forces_gamma_, same_lines ? 0 : -1,
+                    same_lines);
+    rotating_forces(loads, dpsi_rad, dpsi_rad, forces_end_, same_lines ? 1 : -1, same_lines);
     stages(dpsi_rad, forces_gamma_, forces_end_);
   } else {
     compute_forces(loads, forces_);

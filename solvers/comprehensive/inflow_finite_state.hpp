@@ -82,7 +82,10 @@ class FiniteStateInflow : public InflowModel {
   void set_means(const Eigen::VectorXd& mass_mean, const Eigen::VectorXd& area_mean);
 
   // Forgets the cached line projections (project_cached); overrides call it first.
-  void on_stations_changed() override { cached_count_ = 0; }
+  void on_stations_changed() override {
+    cached_count_ = 0;
+    cached_next_ = 0;
+  }
 
   // Fills L (block_size × block_size) of block b for the wake skew X.
   virtual void assemble_influence(std::size_t block, double tan_half_skew,
@@ -91,13 +94,18 @@ class FiniteStateInflow : public InflowModel {
   virtual void compute_forces(const BladeLoads& loads, Eigen::VectorXd& g) const = 0;
   // The same forces split for rotating loads (BladeLoads::rotating), whose azimuths change
   // during a step while their radial distribution does not: the azimuth-independent projection
-  // p of one line's loads f (size line_projection_size()), and g += (forces of a line with
-  // projection p at azimuth psi standing for blades_per_line blades). Summed over the lines at
-  // their azimuths this is compute_forces.
+  // p of one line's loads f (size line_projection_size()), the azimuth factors a of a line at
+  // azimuth psi (size azimuth_factor_size(); Peters–He: cos or sin mψ per state), and g += (forces
+  // of a line with projection p and azimuth factors a standing for blades_per_line blades).
+  // Summed over the lines at their azimuths this is compute_forces. The factors are separate so
+  // that a corrector reuses its predictor's (same lines, same stage times).
   virtual Eigen::Index line_projection_size() const = 0;
   virtual void project_line(std::span<const double> f, Eigen::Ref<Eigen::VectorXd> p) const = 0;
-  virtual void add_line_forces(const Eigen::Ref<const Eigen::VectorXd>& p, double psi_rad,
-                               double blades_per_line, Eigen::VectorXd& g) const = 0;
+  virtual Eigen::Index azimuth_factor_size() const = 0;
+  virtual void azimuth_factors(double psi_rad, Eigen::Ref<Eigen::VectorXd> a) const = 0;
+  virtual void add_line_forces(const Eigen::Ref<const Eigen::VectorXd>& p,
+                               const Eigen::Ref<const Eigen::VectorXd>& a, double blades_per_line,
+                               Eigen::VectorXd& g) const = 0;
 
   Eigen::VectorXd y_;
 
@@ -139,8 +147,13 @@ class FiniteStateInflow : public InflowModel {
   // one step's end again as the next step's start. Equal loads give the identical projection.
   void project_cached(std::span<const double> f, Eigen::Ref<Eigen::VectorXd> p);
   // Forces of rotating loads (projected into start_projection_, end_projection_) a time t into
-  // an advance of length dpsi.
-  void rotating_forces(const BladeLoads& loads, double t, double dpsi, Eigen::VectorXd& g);
+  // an advance of length dpsi. With slot >= 0 the lines' azimuth factors at that time are kept in
+  // columns [slot * lines, (slot + 1) * lines) of step_factors_ (reuse false) or taken from there
+  // (reuse true: the same azimuths and time as when they were kept).
+  void rotating_forces(const BladeLoads& loads, double t, double dpsi, Eigen::VectorXd& g,
+                       Eigen::Index slot = -1, bool reuse = false);
+  // True when step() will use the held mass flow (its g_half is then not needed).
+  bool held_mass_flow_applies() const;
 
   Dynamics dynamics_;
   double relaxation_;
@@ -157,13 +170,18 @@ class FiniteStateInflow : public InflowModel {
   Eigen::MatrixXd start_projection_, end_projection_;
   Eigen::MatrixXd cached_loads_, cached_projections_;  // one line per column
   Eigen::Index cached_count_ = 0, cached_next_ = 0;
-  Eigen::VectorXd forces_half_, forces_gamma_, forces_end_, line_projection_;
+  Eigen::VectorXd forces_half_, forces_gamma_, forces_end_, line_projection_, line_factors_;
+  // The azimuth factors of the lines at the last single-step advance's stage times t + γh (slot
+  // 0) and t + h (slot 1), for its corrector: one line per column.
+  Eigen::MatrixXd step_factors_;
   // The last advance(), for advance_corrector().
   struct LastStep {
     bool valid = false;
     double dpsi_rad = 0.0;
     Eigen::VectorXd start;
     OperatingCondition condition{};
+    bool factors = false;          // step_factors_ hold this step's azimuth factors
+    std::vector<double> azimuths;  // the rotating lines' start azimuths (when factors)
   } last_step_;
   // The held mass flow (hold_mass_flow) and the step length its stage matrices were inverted
   // for (0: not yet; any factorisation of the blocks in between resets it).

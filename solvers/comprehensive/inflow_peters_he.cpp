@@ -206,7 +206,7 @@ void PetersHeInflow::on_stations_changed() {
   }
 }
 
-void PetersHeInflow::fill_trig(double psi_rad) const {
+void PetersHeInflow::fill_trig(double psi_rad, double* out) const {
   // cos m psi and sin m psi by the angle-addition recurrence, then gathered per state
   // (trig_source_: the position of the state's cos or sin in harmonic_trig_).
   const double c1 = std::cos(psi_rad);
@@ -221,7 +221,7 @@ void PetersHeInflow::fill_trig(double psi_rad) const {
     sin_m[m] = sin_m[m - 1] * c1 + cos_m[m - 1] * s1;
   }
   for (std::size_t s = 0; s < trig_source_.size(); ++s)
-    trig_(static_cast<Eigen::Index>(s)) = harmonic_trig_[trig_source_[s]];
+    out[s] = harmonic_trig_[trig_source_[s]];
 }
 
 void PetersHeInflow::assemble_influence(std::size_t block, double tan_half_skew,
@@ -256,7 +256,7 @@ void PetersHeInflow::compute_forces(const BladeLoads& loads, Eigen::VectorXd& g)
     const Eigen::Map<const Eigen::VectorXd> f(loads.thrust_per_span.data() + line * n_stations(),
                                               n_r);
     projection_.noalias() = station_weights_.transpose() * f;
-    fill_trig(loads.azimuth_rad[line]);
+    fill_trig(loads.azimuth_rad[line], trig_.data());
     g += projection_.cwiseProduct(trig_);
   }
   // g = ½ τ.
@@ -268,14 +268,18 @@ void PetersHeInflow::project_line(std::span<const double> f, Eigen::Ref<Eigen::V
                 Eigen::Map<const Eigen::VectorXd>(f.data(), static_cast<Eigen::Index>(f.size()));
 }
 
-void PetersHeInflow::add_line_forces(const Eigen::Ref<const Eigen::VectorXd>& p, double psi_rad,
+void PetersHeInflow::azimuth_factors(double psi_rad, Eigen::Ref<Eigen::VectorXd> a) const {
+  fill_trig(psi_rad, a.data());
+}
+
+void PetersHeInflow::add_line_forces(const Eigen::Ref<const Eigen::VectorXd>& p,
+                                     const Eigen::Ref<const Eigen::VectorXd>& a,
                                      double blades_per_line, Eigen::VectorXd& g) const {
-  fill_trig(psi_rad);
-  g += (0.5 * blades_per_line) * p.cwiseProduct(trig_);  // g = ½ τ, as in compute_forces
+  g += (0.5 * blades_per_line) * p.cwiseProduct(a);  // g = ½ τ, as in compute_forces
 }
 
 double PetersHeInflow::induced_inflow_ratio(double r_R, double psi_rad) const {
-  fill_trig(psi_rad);
+  fill_trig(psi_rad, trig_.data());
   double sum = 0.0;
   for (std::size_t s = 0; s < indices_.size(); ++s) {
     const auto k = static_cast<Eigen::Index>(s);
@@ -286,7 +290,7 @@ double PetersHeInflow::induced_inflow_ratio(double r_R, double psi_rad) const {
 
 void PetersHeInflow::induced_inflow_on_stations(double psi_rad, std::span<double> out) const {
   if (out.size() != n_stations()) InflowModel::induced_inflow_on_stations(psi_rad, out);  // throws
-  fill_trig(psi_rad);
+  fill_trig(psi_rad, trig_.data());
   coefficients_ = y_.cwiseProduct(trig_);
   Eigen::Map<Eigen::VectorXd>(out.data(), static_cast<Eigen::Index>(out.size())).noalias() =
       station_shape_ * coefficients_;

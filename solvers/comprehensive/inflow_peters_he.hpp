@@ -88,8 +88,11 @@ class PetersHeInflow : public FiniteStateInflow {
   void compute_forces(const BladeLoads& loads, Eigen::VectorXd& g) const override;
   Eigen::Index line_projection_size() const override { return station_weights_.cols(); }
   void project_line(std::span<const double> f, Eigen::Ref<Eigen::VectorXd> p) const override;
-  void add_line_forces(const Eigen::Ref<const Eigen::VectorXd>& p, double psi_rad,
-                       double blades_per_line, Eigen::VectorXd& g) const override;
+  Eigen::Index azimuth_factor_size() const override { return trig_.size(); }
+  void azimuth_factors(double psi_rad, Eigen::Ref<Eigen::VectorXd> a) const override;
+  void add_line_forces(const Eigen::Ref<const Eigen::VectorXd>& p,
+                       const Eigen::Ref<const Eigen::VectorXd>& a, double blades_per_line,
+                       Eigen::VectorXd& g) const override;
 
  private:
   // The non-zero entries of a block's L = c_{rm}(X) Γ (about half of the r + m odd Γ vanish),
@@ -103,8 +106,8 @@ class PetersHeInflow : public FiniteStateInflow {
     bool sine = false;
     std::vector<InfluenceEntry> entries;
   };
-  // cos(mψ) or sin(mψ) of every state into trig_ (work array).
-  void fill_trig(double psi_rad) const;
+  // cos(mψ) or sin(mψ) of every state into out (size n_states).
+  void fill_trig(double psi_rad, double* out) const;
 
   int max_harmonic_;
   int radial_functions_;

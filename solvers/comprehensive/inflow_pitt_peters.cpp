@@ -58,12 +58,19 @@ void PittPetersInflow::project_line(std::span<const double> f,
   p(1) = moment;
 }
 
-void PittPetersInflow::add_line_forces(const Eigen::Ref<const Eigen::VectorXd>& p, double psi_rad,
+void PittPetersInflow::azimuth_factors(double psi_rad, Eigen::Ref<Eigen::VectorXd> a) const {
+  a(0) = std::sin(psi_rad);
+  a(1) = std::cos(psi_rad);
+}
+
+void PittPetersInflow::add_line_forces(const Eigen::Ref<const Eigen::VectorXd>& p,
+                                       const Eigen::Ref<const Eigen::VectorXd>& a,
                                        double blades_per_line, Eigen::VectorXd& g) const {
-  // {C_T, C_Mx, -C_My} as in compute_forces: C_Mx = Σ f r sin ψ Δr, -C_My = Σ f r cos ψ Δr.
+  // {C_T, C_Mx, -C_My} as in compute_forces: C_Mx = Σ f r sin ψ Δr, -C_My = Σ f r cos ψ Δr
+  // (a = sin ψ, cos ψ).
   g(0) += blades_per_line * p(0);
-  g(1) += blades_per_line * p(1) * std::sin(psi_rad);
-  g(2) += blades_per_line * p(1) * std::cos(psi_rad);
+  g(1) += blades_per_line * p(1) * a(0);
+  g(2) += blades_per_line * p(1) * a(1);
 }
 
 double PittPetersInflow::induced_inflow_ratio(double r_R, double psi_rad) const {

@@ -51,8 +51,11 @@ class PittPetersInflow : public FiniteStateInflow {
   void compute_forces(const BladeLoads& loads, Eigen::VectorXd& g) const override;
   Eigen::Index line_projection_size() const override { return 2; }
   void project_line(std::span<const double> f, Eigen::Ref<Eigen::VectorXd> p) const override;
-  void add_line_forces(const Eigen::Ref<const Eigen::VectorXd>& p, double psi_rad,
-                       double blades_per_line, Eigen::VectorXd& g) const override;
+  Eigen::Index azimuth_factor_size() const override { return 2; }
+  void azimuth_factors(double psi_rad, Eigen::Ref<Eigen::VectorXd> a) const override;
+  void add_line_forces(const Eigen::Ref<const Eigen::VectorXd>& p,
+                       const Eigen::Ref<const Eigen::VectorXd>& a, double blades_per_line,
+                       Eigen::VectorXd& g) const override;
 
  private:
   PittPetersLMatrix constants_;

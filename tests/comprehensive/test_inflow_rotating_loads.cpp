@@ -135,6 +135,46 @@ TEST(InflowRotatingLoads, CorrectorReusesThePredictorStep) {
   EXPECT_EQ(model.state(), fresh_other);
 }
 
+// The corrector reuses the predictor's azimuth factors (cos, sin m psi of the lines at the stage
+// times) only for lines that start where the predictor's did. A corrector whose lines start 0.4 rad
+// further on must give what it gives after a predictor at those azimuths: in hover (X = 0) the
+// influence matrix couples no harmonics, so both predictors find the same midpoint mass flow from
+// the same m = 0 forcing and the two correctors differ only if stale factors were used (the
+// m = 8 forcing turns by 3.2 rad between the two azimuths). Tolerance: rounding of the state
+// change (the same arithmetic on the same values).
+TEST(InflowRotatingLoads, CorrectorReusesAzimuthFactorsOnlyForTheSameLines) {
+  const Stations s = midpoint_stations(30);
+  const std::vector<double> f_start = blade_loads(s, 0.010);
+  const std::vector<double> f_end = blade_loads(s, 0.0101);
+  PetersHeInflow model = hovering_model(s, f_start);
+  const std::vector<double> y0 = model.state();
+  const double h = 5.0 * pi / 180.0;
+  const std::vector<double> psi = {0.1, 0.1 + pi};
+  const std::vector<double> turned = {0.5, 0.5 + pi};
+
+  model.advance(h, {turned, f_start, 1.0, true});
+  model.set_state(y0);
+  model.advance_corrector(h, {turned, f_start, 1.0, true, f_end});
+  const std::vector<double> same_lines = model.state();
+
+  model.set_state(y0);
+  model.advance(h, {psi, f_start, 1.0, true});
+  model.set_state(y0);
+  model.advance_corrector(h, {turned, f_start, 1.0, true, f_end});
+  const std::vector<double> other_lines = model.state();
+
+  model.set_state(y0);
+  model.advance(h, {psi, f_start, 1.0, true});
+  model.set_state(y0);
+  model.advance_corrector(h, {psi, f_start, 1.0, true, f_end});
+  const std::vector<double> at_psi = model.state();
+
+  const double change = max_difference(same_lines, y0);
+  EXPECT_LT(max_difference(other_lines, same_lines), 1e-13 * change);
+  // The azimuths matter: the m = 8 states of the two correctors differ at the level of the step.
+  EXPECT_GT(max_difference(at_psi, same_lines), 1e-3 * change);
+}
+
 // The rotating forcing equals compute_forces for the lines at the shifted azimuths: a rotating
 // advance of a Pitt-Peters model over a step whose length is below the substep equals a held
 // advance when the loads are azimuth independent in their effect (one blade at psi and one at
