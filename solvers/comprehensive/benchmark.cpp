@@ -25,13 +25,13 @@ double deg(double d) {
 
 }  // namespace
 
-PeriodicResponseTiming time_periodic_response(std::shared_ptr<const airloads::AirfoilTable> airfoil,
-                                              double advance_ratio, int warm_repetitions,
-                                              bool blade_symmetry) {
+BenchmarkCase benchmark_case(std::shared_ptr<const airloads::AirfoilTable> airfoil,
+                             double advance_ratio) {
   // UH-60A GENHEL parameters (tests/data/reference/uh60a_main_rotor_genhel_tm85890.csv).
   constexpr double radius_m = 8.178;
   constexpr double omega_rad_s = 27.0;
-  RotorModelInput input;
+  BenchmarkCase c;
+  RotorModelInput& input = c.input;
   input.geometry.name = "uh60a-like";
   input.geometry.blades = 4;
   input.geometry.radius_m = radius_m;
@@ -46,25 +46,29 @@ PeriodicResponseTiming time_periodic_response(std::shared_ptr<const airloads::Ai
   input.airfoils["airfoil"] = std::move(airfoil);
   input.tip_loss = airloads::TipLoss::from_name("tanh");
 
-  ComprehensiveSettings settings;
-  settings.azimuth_steps = 72;
-  settings.radial_elements = 40;
-  settings.inflow_model = "peters-he";
-  settings.inflow_options.max_harmonic = 4;
-  settings.inflow_options.radial_functions = 4;
-  settings.blade_symmetry = blade_symmetry;
-  const RotorModel model(input, settings);
+  c.settings.azimuth_steps = 72;
+  c.settings.radial_elements = 40;
+  c.settings.inflow_model = "peters-he";
+  c.settings.inflow_options.max_harmonic = 4;
+  c.settings.inflow_options.radial_functions = 4;
+  c.settings.blade_symmetry = true;
 
-  FlightCondition flight;
-  flight.atmosphere = airloads::isa_atmosphere(0.0);
-  flight.free_stream_speed_m_s = advance_ratio * omega_rad_s * radius_m;
-  flight.disk_angle_of_attack_rad = advance_ratio > 0.0 ? deg(4.0) : 0.0;
-  Controls controls;
-  controls.collective_rad = deg(16.0);
-  controls.cyclic_sin_rad = deg(-20.0) * advance_ratio;
-  controls.cyclic_cos_rad = deg(6.7) * advance_ratio;
+  c.flight.atmosphere = airloads::isa_atmosphere(0.0);
+  c.flight.free_stream_speed_m_s = advance_ratio * omega_rad_s * radius_m;
+  c.flight.disk_angle_of_attack_rad = advance_ratio > 0.0 ? deg(4.0) : 0.0;
+  c.controls.collective_rad = deg(16.0);
+  c.controls.cyclic_sin_rad = deg(-20.0) * advance_ratio;
+  c.controls.cyclic_cos_rad = deg(6.7) * advance_ratio;
+  return c;
+}
 
-  return time_periodic_response(model, controls, flight, warm_repetitions);
+PeriodicResponseTiming time_periodic_response(std::shared_ptr<const airloads::AirfoilTable> airfoil,
+                                              double advance_ratio, int warm_repetitions,
+                                              bool blade_symmetry) {
+  BenchmarkCase c = benchmark_case(std::move(airfoil), advance_ratio);
+  c.settings.blade_symmetry = blade_symmetry;
+  const RotorModel model(c.input, c.settings);
+  return time_periodic_response(model, c.controls, c.flight, warm_repetitions);
 }
 
 PeriodicResponseTiming time_periodic_response(const RotorModel& model, const Controls& controls,

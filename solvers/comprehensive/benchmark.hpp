@@ -30,6 +30,17 @@ struct PeriodicResponseTiming {
   double chain_revolutions = 0.0;
 };
 
+// The case above at `advance_ratio` (disk angle 4 deg in forward flight; collective 16 deg,
+// cyclic proportional to mu): its rotor, settings (blade symmetry on), flight and controls.
+struct BenchmarkCase {
+  RotorModelInput input;
+  ComprehensiveSettings settings;
+  FlightCondition flight;
+  Controls controls;
+};
+BenchmarkCase benchmark_case(std::shared_ptr<const airloads::AirfoilTable> airfoil,
+                             double advance_ratio = 0.3);
+
 // Runs one cold and `warm_repetitions` warm-started periodic responses and returns their thread
 // CPU times (CLOCK_THREAD_CPUTIME_ID: unaffected by other processes sharing the machine).
 PeriodicResponseTiming time_periodic_response(std::shared_ptr<const airloads::AirfoilTable> airfoil,

@@ -24,6 +24,21 @@ inline void subtract_scaled(double* __restrict y, const double* __restrict x, do
     y[i] -= x[i] * a;
 }
 
+// Partial pivoting: the row at or below k with the largest |entry| of column k (the first one of
+// equal magnitude).
+inline Eigen::Index pivot_row(const double* column_k, Eigen::Index k, Eigen::Index n) {
+  Eigen::Index p = k;
+  double largest = std::fabs(column_k[k]);
+  for (Eigen::Index i = k + 1; i < n; ++i) {
+    const double v = std::fabs(column_k[i]);
+    if (v > largest) {
+      largest = v;
+      p = i;
+    }
+  }
+  return p;
+}
+
 // In-place LU with partial pivoting of a small dense matrix (column-major: the pivot search, the
 // column scaling and the rank-1 update all run down contiguous columns). For the block sizes here
 // (3 to ~60) this unblocked form is faster than a blocked library factorisation. The multipliers
@@ -35,15 +50,7 @@ void lu_factor(Eigen::MatrixXd& a, std::vector<Eigen::Index>& pivots, Eigen::Vec
   double* const l = work.data();
   for (Eigen::Index k = 0; k < n; ++k) {
     double* const column_k = m + k * n;
-    Eigen::Index p = k;
-    double largest = std::fabs(column_k[k]);
-    for (Eigen::Index i = k + 1; i < n; ++i) {
-      const double v = std::fabs(column_k[i]);
-      if (v > largest) {
-        largest = v;
-        p = i;
-      }
-    }
+    const Eigen::Index p = pivot_row(column_k, k, n);
     pivots[static_cast<std::size_t>(k)] = p;
     if (column_k[p] == 0.0) {
       throw ComprehensiveSolveError("finite-state inflow: singular step matrix (L + h K^-1 V)");
@@ -95,15 +102,7 @@ void gauss_jordan_inverse(Eigen::MatrixXd& a, Eigen::MatrixXd& inverse, Eigen::V
   double* const l = work.data();
   for (Eigen::Index k = 0; k < n; ++k) {
     double* const column_k = m + k * n;
-    Eigen::Index p = k;
-    double largest = std::fabs(column_k[k]);
-    for (Eigen::Index i = k + 1; i < n; ++i) {
-      const double v = std::fabs(column_k[i]);
-      if (v > largest) {
-        largest = v;
-        p = i;
-      }
-    }
+    const Eigen::Index p = pivot_row(column_k, k, n);
     if (column_k[p] == 0.0) {
       throw ComprehensiveSolveError("finite-state inflow: singular step matrix (L + h K^-1 V)");
     }
