@@ -92,6 +92,20 @@ TEST(InflowRotatingLoads, RotatingAdvanceIsTheLimitOfShortHeldAdvances) {
   EXPECT_GT(held_error, 10.0 * rotating_error) << held_error << " vs " << rotating_error;
 }
 
+// The state after a predictor step over the lines at predictor_psi and then, from the same start
+// y0, the corrector step over the lines at corrector_psi with the end loads f_end.
+std::vector<double> corrected(PetersHeInflow& model, const std::vector<double>& y0, double h,
+                              const std::vector<double>& predictor_psi,
+                              const std::vector<double>& corrector_psi,
+                              const std::vector<double>& f_start,
+                              const std::vector<double>& f_end) {
+  model.set_state(y0);
+  model.advance(h, {predictor_psi, f_start, 1.0, true});
+  model.set_state(y0);
+  model.advance_corrector(h, {corrector_psi, f_start, 1.0, true, f_end});
+  return model.state();
+}
+
 // The corrector pass repeats the last step from the same start: with the predictor's loads it
 // reproduces that step exactly (same factors, same forces); with other loads it differs from a
 // fresh advance only through the mass flow predicted at the midpoint (second order in the loads'
@@ -114,11 +128,7 @@ TEST(InflowRotatingLoads, CorrectorReusesThePredictorStep) {
   model.set_state(y0);
   model.advance(h, {psi, f_start, 1.0, true, f_end});
   const std::vector<double> fresh = model.state();
-  model.set_state(y0);
-  model.advance(h, {psi, f_start, 1.0, true});
-  model.set_state(y0);
-  model.advance_corrector(h, {psi, f_start, 1.0, true, f_end});
-  const std::vector<double> reused = model.state();
+  const std::vector<double> reused = corrected(model, y0, h, psi, psi, f_start, f_end);
   const double change = max_difference(fresh, y0);
   EXPECT_LT(max_difference(reused, fresh), 1e-4 * change);
 
@@ -152,22 +162,9 @@ TEST(InflowRotatingLoads, CorrectorReusesAzimuthFactorsOnlyForTheSameLines) {
   const std::vector<double> psi = {0.1, 0.1 + pi};
   const std::vector<double> turned = {0.5, 0.5 + pi};
 
-  model.advance(h, {turned, f_start, 1.0, true});
-  model.set_state(y0);
-  model.advance_corrector(h, {turned, f_start, 1.0, true, f_end});
-  const std::vector<double> same_lines = model.state();
-
-  model.set_state(y0);
-  model.advance(h, {psi, f_start, 1.0, true});
-  model.set_state(y0);
-  model.advance_corrector(h, {turned, f_start, 1.0, true, f_end});
-  const std::vector<double> other_lines = model.state();
-
-  model.set_state(y0);
-  model.advance(h, {psi, f_start, 1.0, true});
-  model.set_state(y0);
-  model.advance_corrector(h, {psi, f_start, 1.0, true, f_end});
-  const std::vector<double> at_psi = model.state();
+  const std::vector<double> same_lines = corrected(model, y0, h, turned, turned, f_start, f_end);
+  const std::vector<double> other_lines = corrected(model, y0, h, psi, turned, f_start, f_end);
+  const std::vector<double> at_psi = corrected(model, y0, h, psi, psi, f_start, f_end);
 
   const double change = max_difference(same_lines, y0);
   EXPECT_LT(max_difference(other_lines, same_lines), 1e-13 * change);
