@@ -2,6 +2,7 @@
 // Shared fixtures of the inflow-model tests: radial stations and blade-load lines in the form
 // InflowModel takes (solvers/comprehensive/inflow_model.hpp).
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 #include <vector>
@@ -32,6 +33,14 @@ struct Loads {
   double weight = 1.0;
   BladeLoads view() const { return {psi, f, weight}; }
 };
+
+// Largest |a_i - b_i| of two state vectors of the same length.
+inline double max_difference(const std::vector<double>& a, const std::vector<double>& b) {
+  double d = 0.0;
+  for (std::size_t i = 0; i < a.size(); ++i)
+    d = std::max(d, std::fabs(a[i] - b[i]));
+  return d;
+}
 
 // Gauss–Legendre nodes and weights on [-1, 1] (Newton on P_n; Golub–Welsch not needed here).
 inline void gauss_legendre(int n, std::vector<double>& x, std::vector<double>& w) {

@@ -14,6 +14,7 @@
 namespace rotorcouple::comprehensive {
 namespace {
 
+using inflow_testing::max_difference;
 using inflow_testing::midpoint_stations;
 using inflow_testing::Stations;
 
@@ -59,40 +60,39 @@ std::vector<double> march_with_window(PetersHeInflow& model, const Stations& s, 
   return model.state();
 }
 
-double largest_difference(const std::vector<double>& a, const std::vector<double>& b) {
-  double d = 0.0;
-  for (std::size_t i = 0; i < a.size(); ++i)
-    d = std::max(d, std::fabs(a[i] - b[i]));
-  return d;
-}
+// One 5 deg step of the forward-flight model from its steady start, with the loads of t = 0 (the
+// members refer to one another: use it in place).
+struct HeldFlowStep {
+  Stations s = midpoint_stations(30);
+  PetersHeInflow model = forward_flight_model(s);
+  std::vector<double> y0 = model.state();
+  double h = 5.0 * std::numbers::pi / 180.0;
+  HeldFlowLoads start = held_flow_loads(s, 0.0);
+  BladeLoads loads{start.azimuth_rad, start.thrust_per_span, 1.0, true};
+};
 
 // A window of one step predicts the same midpoint mass flow as the step itself (implicit Euler
 // over half the step with the start loads turned to the midpoint), so the held advance is the
 // plain one; only the stages' solves differ (explicit inverse instead of LU substitutions):
 // rounding, 1e-12 of the state change.
 TEST(InflowHeldMassFlow, OneStepWindowIsTheStepsOwnMidpoint) {
-  const Stations s = midpoint_stations(30);
-  PetersHeInflow model = forward_flight_model(s);
-  const std::vector<double> y0 = model.state();
-  const double h = 5.0 * std::numbers::pi / 180.0;
-  const HeldFlowLoads start = held_flow_loads(s, 0.0);
-  const BladeLoads loads{start.azimuth_rad, start.thrust_per_span, 1.0, true};
+  HeldFlowStep c;
 
-  model.advance(h, loads);
-  const std::vector<double> plain = model.state();
-  model.set_state(y0);
-  model.hold_mass_flow(h, loads);
-  model.advance(h, loads);
-  const std::vector<double> held = model.state();
-  const double change = largest_difference(plain, y0);
+  c.model.advance(c.h, c.loads);
+  const std::vector<double> plain = c.model.state();
+  c.model.set_state(c.y0);
+  c.model.hold_mass_flow(c.h, c.loads);
+  c.model.advance(c.h, c.loads);
+  const std::vector<double> held = c.model.state();
+  const double change = max_difference(plain, c.y0);
   ASSERT_GT(change, 0.0);
-  EXPECT_LE(largest_difference(held, plain), 1e-12 * change);
+  EXPECT_LE(max_difference(held, plain), 1e-12 * change);
 
   // Released: the plain step again, bit for bit.
-  model.set_state(y0);
-  model.release_mass_flow();
-  model.advance(h, loads);
-  EXPECT_EQ(model.state(), plain);
+  c.model.set_state(c.y0);
+  c.model.release_mass_flow();
+  c.model.advance(c.h, c.loads);
+  EXPECT_EQ(c.model.state(), plain);
 }
 
 // Holding V and X at each window's predicted midpoint is second order in the window length H:
@@ -111,8 +111,8 @@ TEST(InflowHeldMassFlow, WindowIsSecondOrderInItsLength) {
     PetersHeInflow windowed = forward_flight_model(s);
     const std::vector<double> reference = march_with_window(per_step, s, span, steps, 1);
     const std::vector<double> held = march_with_window(windowed, s, span, steps, 4);
-    difference.push_back(largest_difference(held, reference));
-    change = largest_difference(reference, y0);
+    difference.push_back(max_difference(held, reference));
+    change = max_difference(reference, y0);
   }
   ASSERT_GT(difference[1], 0.0);
   EXPECT_GT(difference[0] / difference[1], 3.0) << difference[0] << " " << difference[1];
@@ -122,25 +122,20 @@ TEST(InflowHeldMassFlow, WindowIsSecondOrderInItsLength) {
 // The held mass flow ends with a change of operating condition (the held V and X belong to the
 // old one) and with reset(); a bad window is rejected with the argument named.
 TEST(InflowHeldMassFlow, EndsWithTheOperatingConditionAndRejectsABadWindow) {
-  const Stations s = midpoint_stations(30);
-  PetersHeInflow model = forward_flight_model(s);
-  const std::vector<double> y0 = model.state();
-  const double h = 5.0 * std::numbers::pi / 180.0;
-  const HeldFlowLoads start = held_flow_loads(s, 0.0);
-  const BladeLoads loads{start.azimuth_rad, start.thrust_per_span, 1.0, true};
+  HeldFlowStep c;
 
-  model.set_operating_condition({0.25, 0.02});
-  model.advance(h, loads);
-  const std::vector<double> plain = model.state();
-  model.set_operating_condition({0.2, 0.02});
-  model.set_state(y0);
-  model.hold_mass_flow(12.0 * h, loads);
-  model.set_operating_condition({0.25, 0.02});
-  model.advance(h, loads);
-  EXPECT_EQ(model.state(), plain);
+  c.model.set_operating_condition({0.25, 0.02});
+  c.model.advance(c.h, c.loads);
+  const std::vector<double> plain = c.model.state();
+  c.model.set_operating_condition({0.2, 0.02});
+  c.model.set_state(c.y0);
+  c.model.hold_mass_flow(12.0 * c.h, c.loads);
+  c.model.set_operating_condition({0.25, 0.02});
+  c.model.advance(c.h, c.loads);
+  EXPECT_EQ(c.model.state(), plain);
 
-  EXPECT_THROW(model.hold_mass_flow(0.0, loads), InflowInputError);
-  EXPECT_THROW(model.hold_mass_flow(std::nan(""), loads), InflowInputError);
+  EXPECT_THROW(c.model.hold_mass_flow(0.0, c.loads), InflowInputError);
+  EXPECT_THROW(c.model.hold_mass_flow(std::nan(""), c.loads), InflowInputError);
 }
 
 }  // namespace

@@ -16,6 +16,7 @@
 namespace rotorcouple::comprehensive {
 namespace {
 
+using inflow_testing::max_difference;
 using inflow_testing::midpoint_stations;
 using inflow_testing::Stations;
 
@@ -41,13 +42,6 @@ PetersHeInflow hovering_model(const Stations& s, const std::vector<double>& f) {
   const std::vector<double> psi = {0.0, pi};
   model.solve_steady({psi, f, 1.0});  // a realistic mean inflow (V > 0) to start from
   return model;
-}
-
-double max_difference(const std::vector<double>& a, const std::vector<double>& b) {
-  double d = 0.0;
-  for (std::size_t i = 0; i < a.size(); ++i)
-    d = std::max(d, std::fabs(a[i] - b[i]));
-  return d;
 }
 
 // Over one 5 deg step the m = 8 forcing turns by 40 deg. The rotating-load advance must match the
@@ -92,6 +86,18 @@ TEST(InflowRotatingLoads, RotatingAdvanceIsTheLimitOfShortHeldAdvances) {
   EXPECT_GT(held_error, 10.0 * rotating_error) << held_error << " vs " << rotating_error;
 }
 
+// One 5 deg step of the hovering model from its steady start: two blades at 0.1 and 0.1 + pi,
+// the loads at the start and (1 % higher) at the end of the step.
+struct HoverStep {
+  Stations s = midpoint_stations(30);
+  std::vector<double> f_start = blade_loads(s, 0.010);
+  std::vector<double> f_end = blade_loads(s, 0.0101);
+  PetersHeInflow model = hovering_model(s, f_start);
+  std::vector<double> y0 = model.state();
+  double h = 5.0 * pi / 180.0;
+  std::vector<double> psi = {0.1, 0.1 + pi};
+};
+
 // The state after a predictor step over the lines at predictor_psi and then, from the same start
 // y0, the corrector step over the lines at corrector_psi with the end loads f_end.
 std::vector<double> corrected(PetersHeInflow& model, const std::vector<double>& y0, double h,
@@ -111,38 +117,33 @@ std::vector<double> corrected(PetersHeInflow& model, const std::vector<double>& 
 // fresh advance only through the mass flow predicted at the midpoint (second order in the loads'
 // difference); from another state it is a fresh advance.
 TEST(InflowRotatingLoads, CorrectorReusesThePredictorStep) {
-  const Stations s = midpoint_stations(30);
-  const std::vector<double> f_start = blade_loads(s, 0.010);
-  const std::vector<double> f_end = blade_loads(s, 0.0101);
-  PetersHeInflow model = hovering_model(s, f_start);
-  const std::vector<double> y0 = model.state();
-  const double h = 5.0 * pi / 180.0;
-  const std::vector<double> psi = {0.1, 0.1 + pi};
+  HoverStep c;
 
-  model.advance(h, {psi, f_start, 1.0, true});
-  const std::vector<double> predictor = model.state();
-  model.set_state(y0);
-  model.advance_corrector(h, {psi, f_start, 1.0, true});
-  EXPECT_EQ(model.state(), predictor);
+  c.model.advance(c.h, {c.psi, c.f_start, 1.0, true});
+  const std::vector<double> predictor = c.model.state();
+  c.model.set_state(c.y0);
+  c.model.advance_corrector(c.h, {c.psi, c.f_start, 1.0, true});
+  EXPECT_EQ(c.model.state(), predictor);
 
-  model.set_state(y0);
-  model.advance(h, {psi, f_start, 1.0, true, f_end});
-  const std::vector<double> fresh = model.state();
-  const std::vector<double> reused = corrected(model, y0, h, psi, psi, f_start, f_end);
-  const double change = max_difference(fresh, y0);
+  c.model.set_state(c.y0);
+  c.model.advance(c.h, {c.psi, c.f_start, 1.0, true, c.f_end});
+  const std::vector<double> fresh = c.model.state();
+  const std::vector<double> reused =
+      corrected(c.model, c.y0, c.h, c.psi, c.psi, c.f_start, c.f_end);
+  const double change = max_difference(fresh, c.y0);
   EXPECT_LT(max_difference(reused, fresh), 1e-4 * change);
 
   // Not from the predictor's start state: a fresh advance.
-  std::vector<double> other = y0;
+  std::vector<double> other = c.y0;
   other[0] *= 1.01;
-  model.set_state(other);
-  model.advance(h, {psi, f_end, 1.0, true});
-  const std::vector<double> fresh_other = model.state();
-  model.set_state(y0);
-  model.advance(h, {psi, f_start, 1.0, true});
-  model.set_state(other);
-  model.advance_corrector(h, {psi, f_end, 1.0, true});
-  EXPECT_EQ(model.state(), fresh_other);
+  c.model.set_state(other);
+  c.model.advance(c.h, {c.psi, c.f_end, 1.0, true});
+  const std::vector<double> fresh_other = c.model.state();
+  c.model.set_state(c.y0);
+  c.model.advance(c.h, {c.psi, c.f_start, 1.0, true});
+  c.model.set_state(other);
+  c.model.advance_corrector(c.h, {c.psi, c.f_end, 1.0, true});
+  EXPECT_EQ(c.model.state(), fresh_other);
 }
 
 // The corrector reuses the predictor's azimuth factors (cos, sin m psi of the lines at the stage
@@ -153,20 +154,17 @@ TEST(InflowRotatingLoads, CorrectorReusesThePredictorStep) {
 // m = 8 forcing turns by 3.2 rad between the two azimuths). Tolerance: rounding of the state
 // change (the same arithmetic on the same values).
 TEST(InflowRotatingLoads, CorrectorReusesAzimuthFactorsOnlyForTheSameLines) {
-  const Stations s = midpoint_stations(30);
-  const std::vector<double> f_start = blade_loads(s, 0.010);
-  const std::vector<double> f_end = blade_loads(s, 0.0101);
-  PetersHeInflow model = hovering_model(s, f_start);
-  const std::vector<double> y0 = model.state();
-  const double h = 5.0 * pi / 180.0;
-  const std::vector<double> psi = {0.1, 0.1 + pi};
+  HoverStep c;
   const std::vector<double> turned = {0.5, 0.5 + pi};
 
-  const std::vector<double> same_lines = corrected(model, y0, h, turned, turned, f_start, f_end);
-  const std::vector<double> other_lines = corrected(model, y0, h, psi, turned, f_start, f_end);
-  const std::vector<double> at_psi = corrected(model, y0, h, psi, psi, f_start, f_end);
+  const std::vector<double> same_lines =
+      corrected(c.model, c.y0, c.h, turned, turned, c.f_start, c.f_end);
+  const std::vector<double> other_lines =
+      corrected(c.model, c.y0, c.h, c.psi, turned, c.f_start, c.f_end);
+  const std::vector<double> at_psi =
+      corrected(c.model, c.y0, c.h, c.psi, c.psi, c.f_start, c.f_end);
 
-  const double change = max_difference(same_lines, y0);
+  const double change = max_difference(same_lines, c.y0);
   EXPECT_LT(max_difference(other_lines, same_lines), 1e-13 * change);
   // The azimuths matter: the m = 8 states of the two correctors differ at the level of the step.
   EXPECT_GT(max_difference(at_psi, same_lines), 1e-3 * change);
