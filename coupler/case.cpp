@@ -814,12 +814,13 @@ std::optional<TrimSettings> read_trim(std::optional<JsonObjectReader> in, const 
 
 constexpr std::string_view domain_text = "domain size in rotor radii (x, y, z), each > 2";
 
-// Which CFD reads the bodies: the finite volume has blocked cells only, so no wall model.
-enum class BodyWalls { selectable, staircase_only };
+// Whether a CFD reads the bodies' "wall" key: the finite volume has blocked cells only, no wall
+// model.
+enum class WallKey { read, rejected };
 
 // Solid bodies of a built-in CFD. Whether a body holds any cell depends on the grid, which the
 // solver builds: it reports a body that holds none under the same pointer.
-std::vector<BodySettings> read_bodies(JsonObjectReader& cfd, BodyWalls walls) {
+std::vector<BodySettings> read_bodies(JsonObjectReader& cfd, WallKey wall_key) {
   std::vector<BodySettings> bodies;
   std::vector<JsonObjectReader> entries = cfd.optional_objects(
       "bodies", ArrayLength::at_least(1),
@@ -865,7 +866,7 @@ std::vector<BodySettings> read_bodies(JsonObjectReader& cfd, BodyWalls walls) {
                                  ": a box extends from lower_m up to upper_m along every axis");
       }
     }
-    if (walls == BodyWalls::selectable) {
+    if (wall_key == WallKey::read) {
       body.wall = in.optional_enum("wall", BodyWall::halfway_bounce_back, names(body_walls),
                                    "wall model: on the staircase of solid cells, or interpolated "
                                    "onto the shape's surface (curved bodies a few cells across)");
@@ -928,7 +929,7 @@ LbmSettings read_lbm(JsonObjectReader in) {
                                          "under-relaxation of each blade-element load update");
   s.threads = static_cast<int>(in.optional_integer("threads", 0, IntegerRange::closed(0, 1024),
                                                    "OpenMP threads; 0: the OpenMP default"));
-  s.bodies = read_bodies(in, BodyWalls::selectable);
+  s.bodies = read_bodies(in, WallKey::read);
   in.finish();
   return s;
 }
@@ -992,7 +993,7 @@ FvSettings read_fv(JsonObjectReader in) {
                          "Smagorinsky constant of the eddy-viscosity option (0: laminar)");
   s.boundaries = in.optional_enum("boundaries", LbmBoundaries::free_air, names(lbm_boundaries),
                                   "box faces: free air, or wind-tunnel walls parallel to the wind");
-  s.bodies = read_bodies(in, BodyWalls::staircase_only);
+  s.bodies = read_bodies(in, WallKey::rejected);
   in.finish();
   return s;
 }
