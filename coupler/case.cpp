@@ -534,8 +534,8 @@ ComprehensiveSettings read_comprehensive(std::optional<JsonObjectReader> in) {
   s.periodic_tolerance_rad =
       rad_per_deg *
       in->optional_number("periodic_tolerance_deg", 1e-3, Range::open_closed(0.0, 1.0), "deg",
-                          "periodic solution: largest change of the blade motion between "
-                          "two revolutions");
+                          "periodic solution: largest change of the blade motion and the "
+                          "inflow states over one revolution");
   s.max_revolutions =
       static_cast<int>(in->optional_integer("max_revolutions", 50, IntegerRange::closed(1, 10000),
                                             "revolutions allowed to reach the periodic solution"));

@@ -142,7 +142,7 @@ struct ComprehensiveSettings {
   int azimuth_steps = 72;
   int radial_elements = 40;
   RadialSpacing radial_spacing = RadialSpacing::uniform;
-  double periodic_tolerance_rad = 0.0;  // change of the blade motion between revolutions
+  double periodic_tolerance_rad = 0.0;  // change of the blade motion over one revolution
   int max_revolutions = 50;
   // Finite-state dynamic inflow: V and X held over windows of this many steps (at most 30 deg);
   // 1: each step's own midpoint (comprehensive::ComprehensiveSettings).

@@ -203,6 +203,10 @@ class RotorTrimProblem final : public trim::TrimProblem {
       if (i < input_.delta_airloads.size()) options.delta_airloads = input_.delta_airloads[i];
       if (start[i]) options.initial_state = &*start[i];
       if (revolutions != nullptr) options.fixed_revolutions = (*revolutions)[i];
+      // Finite differences repeat these marches (evaluate_rotors): two revolutions at least,
+      // so that the repeat's second start is the quasi-Newton step to the perturbed periodic
+      // state (comprehensive::SolveOptions::min_revolutions).
+      options.min_revolutions = 2;
       if (with_maps)
         options.output_grid =
             i < input_.output_grids.size() ? input_.output_grids[i] : input_.output_grid;

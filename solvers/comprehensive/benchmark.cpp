@@ -114,6 +114,7 @@ PeriodicResponseTiming time_periodic_response(const RotorModel& model, const Con
     walk.cyclic_sin_rad += step();
     SolveOptions chained;
     chained.initial_state = &state;
+    chained.min_revolutions = 2;  // as the trim asks (coupler/rotor_trim.cpp)
     RotorSolution s = model.solve(walk, flight, chained);
     revolutions += s.revolutions;
     state = std::move(s.periodic_state);

@@ -295,8 +295,6 @@ class PeriodicSolver {
     const std::size_t n_x = inflow_->state_size();
     history_y_.assign(static_cast<std::size_t>(N + 1) * y_.size(), 0.0);
     history_x_.assign(static_cast<std::size_t>(N + 1) * n_x, 0.0);
-    std::vector<double> previous_q(static_cast<std::size_t>(N) * n_q_, 0.0);
-    std::vector<double> previous_x(static_cast<std::size_t>(N) * n_x, 0.0);
     std::vector<double> x(n_x);
     initialise();
     if (symmetric_) initialise_forcing_store();
@@ -313,10 +311,10 @@ class PeriodicSolver {
           options_.initial_state != nullptr ? options_.initial_state->acceleration_history.get()
                                             : nullptr;
       anderson.emplace(weights, settings_.acceleration_depth, secants);
-      z_start_.resize(weights.size());
-      z_end_.resize(weights.size());
       z_next_.resize(weights.size());
     }
+    z_start_.resize(y_.size() + n_x + forcing_store_.size());
+    z_end_.resize(z_start_.size());
 
     const double h = two_pi / N;
     double residual = std::numeric_limits<double>::infinity();
@@ -327,51 +325,34 @@ class PeriodicSolver {
       hub_force_.setZero();
       hub_moment_.setZero();
       induced_sum_ = 0.0;
-      double change = 0.0;
-      if (anderson) pack_state(z_start_);
+      pack_state(z_start_);
       for (int k = 0; k < N; ++k) {
         const double psi = h * k;
         const std::size_t ks = static_cast<std::size_t>(k);
         inflow_->get_state(x);
         std::copy(y_.begin(), y_.end(), history_y_.begin() + ks * y_.size());
         std::copy(x.begin(), x.end(), history_x_.begin() + ks * n_x);
-        for (std::size_t i = 0; i < n_q_; ++i) {
-          double& p = previous_q[ks * n_q_ + i];
-          change = std::max(change, std::fabs(y_[i] - p));
-          p = y_[i];
-        }
-        for (std::size_t i = 0; i < n_x; ++i) {
-          double& p = previous_x[ks * n_x + i];
-          change = std::max(change, std::fabs(x[i] - p));
-          p = x[i];
-        }
         step(psi, h);
       }
       inflow_->get_state(x);
       std::copy(y_.begin(), y_.end(), history_y_.begin() + static_cast<std::size_t>(N) * y_.size());
       std::copy(x.begin(), x.end(), history_x_.begin() + static_cast<std::size_t>(N) * n_x);
-      if (!std::all_of(y_.begin(), y_.end(), [](double v) { return std::isfinite(v); }) ||
-          !std::all_of(x.begin(), x.end(), [](double v) { return std::isfinite(v); })) {
+      pack_state(z_end_);
+      if (!std::all_of(z_end_.begin(), z_end_.end(), [](double v) { return std::isfinite(v); })) {
         throw PeriodicResponseError(revolution, std::numeric_limits<double>::infinity(),
                                     settings_.periodic_tolerance);
       }
-      // The reported revolution must also close on itself (with the acceleration the next
-      // revolution does not start where this one ended).
-      for (std::size_t i = 0; i < n_q_; ++i)
-        change = std::max(
-            change,
-            std::fabs(history_y_[static_cast<std::size_t>(N) * y_.size() + i] - history_y_[i]));
-      for (std::size_t i = 0; i < n_x; ++i)
-        change = std::max(
-            change, std::fabs(history_x_[static_cast<std::size_t>(N) * n_x + i] - history_x_[i]));
-      if (revolution >= 2) {
-        residual = change;
-        residuals_.push_back(change);
-        if (fixed ? revolution == last_revolution : residual < settings_.periodic_tolerance) break;
-      }
-      if (fixed && revolution == last_revolution) break;  // a single fixed revolution
+      // Periodicity: the revolution just marched closes on itself, i.e. the one-revolution map's
+      // residual |P(z) - z| at its start is below the tolerance, for every coordinate and rate,
+      // inflow state and (symmetric march) stored forcing of blade 1 (docs/comprehensive.md §5).
+      residual = 0.0;
+      for (std::size_t i = 0; i < z_end_.size(); ++i)
+        residual = std::max(residual, std::fabs(z_end_[i] - z_start_[i]));
+      residuals_.push_back(residual);
+      if (fixed ? revolution == last_revolution
+                : residual < settings_.periodic_tolerance && revolution >= options_.min_revolutions)
+        break;
       if (anderson) {
-        pack_state(z_end_);
         anderson->next(z_start_, z_end_, z_next_);
         unpack_state(z_next_);
       }

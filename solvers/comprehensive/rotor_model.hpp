@@ -55,6 +55,13 @@ struct SolveOptions {
   // evaluation, so that r(x + h) - r(x) is a smooth function of h instead of carrying the
   // periodic-tolerance noise of two independently converged marches (docs/trim.md §2.1).
   int fixed_revolutions = 0;
+  // At least this many revolutions even when an earlier one already closes on itself (a warm
+  // start on the periodic state closes in one). A trim asks for 2 at the points whose finite
+  // differences repeat the march: with one revolution the repeat would hold the start fixed and
+  // differentiate one revolution of the march, not the periodic response; from the second
+  // revolution on each start is the acceleration's quasi-Newton step, which follows the
+  // perturbed periodic state.
+  int min_revolutions = 1;
 };
 
 class RotorModel {

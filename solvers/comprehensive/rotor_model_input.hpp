@@ -97,8 +97,10 @@ struct ComprehensiveSettings {
   ElementSpacing spacing = ElementSpacing::uniform;
   std::string inflow_model = "peters-he";  // name for make_inflow_model
   InflowOptions inflow_options{};          // options of that model (inflow_model.hpp)
-  // Periodicity: max over blades, coordinates and azimuth steps of |q(psi + 2 pi) - q(psi)| (rad)
-  // and over the inflow states of |x(psi + 2 pi) - x(psi)|, below this tolerance.
+  // Periodicity: the reported revolution closes on itself, max |z(psi0 + 2 pi) - z(psi0)| below
+  // this tolerance over z = the coordinates (rad) and their rates q' = dq/dpsi, the inflow states
+  // and, in the blade-symmetric march, blade 1's stored inflow forcing (the residual of the
+  // one-revolution map at the revolution's start).
   double periodic_tolerance = 1e-6;
   int max_revolutions = 60;
   // Anderson acceleration of the one-revolution map (anderson_acceleration.hpp): the start of

@@ -90,7 +90,7 @@ struct RotorSolution {
 
   int revolutions = 0;                   // revolutions marched (the last one is the reported one)
   double periodic_residual = 0.0;        // of the last revolution (see ComprehensiveSettings)
-  std::vector<double> residual_history;  // per revolution, from the second one
+  std::vector<double> residual_history;  // per revolution
   RotorState periodic_state;             // at psi = 0 of the reported revolution: for warm starts
 };
 

@@ -65,9 +65,9 @@ TEST(RotorModel, BladeSymmetricMarchMatchesMarchingEveryBlade) {
     EXPECT_NEAR(a.periodic_state.coordinates[i], b.periodic_state.coordinates[i], 1e-2 * beta1);
 }
 
-// Warm start: from the periodic state of a solution, the same problem is periodic at once (two
-// revolutions: the march and the comparison) and reproduces it; a small control change needs
-// only a few revolutions (the trim loop's use).
+// Warm start: from the periodic state of a solution, the same problem is periodic at once (one
+// revolution, which closes on itself to the tolerance) and reproduces it; a small control change
+// needs only a few revolutions (the trim loop's use).
 TEST(RotorModel, WarmStartFromThePeriodicState) {
   UniformRotor rotor;
   ComprehensiveSettings settings;
@@ -78,7 +78,11 @@ TEST(RotorModel, WarmStartFromThePeriodicState) {
   SolveOptions options;
   options.initial_state = &cold.periodic_state;
   const RotorSolution again = model.solve(cruise_controls(), f, options);
-  EXPECT_EQ(again.revolutions, 2);
+  EXPECT_EQ(again.revolutions, 1);
+  EXPECT_LT(again.periodic_residual, settings.periodic_tolerance);
+  options.min_revolutions = 2;  // as a trim asks, so that its finite differences repeat two
+  EXPECT_EQ(model.solve(cruise_controls(), f, options).revolutions, 2);
+  options.min_revolutions = 1;
   EXPECT_NEAR(again.CT / cold.CT, 1.0, 1e-5);
   Controls nudged = cruise_controls();
   nudged.collective_rad += 1e-3;
