@@ -134,10 +134,77 @@ AirfoilLookup::AirfoilLookup(const airloads::AirfoilTable& table) : name_(table.
   const CoefficientLookup cm(table.cm);
   const std::vector<double>& alphas = alpha_.nodes();
   const std::vector<double>& machs = mach_.nodes();
-  values_.reserve(alphas.size() * machs.size());
+  cl_.reserve(alphas.size() * machs.size());
+  cd_.reserve(cl_.capacity());
+  cm_.reserve(cl_.capacity());
   for (const double a : alphas) {
-    for (const double m : machs)
-      values_.push_back({cl(a, m), cd(a, m), cm(a, m)});
+    for (const double m : machs) {
+      cl_.push_back(cl(a, m));
+      cd_.push_back(cd(a, m));
+      cm_.push_back(cm(a, m));
+    }
+  }
+}
+
+void AirfoilLookup::coefficients(std::size_t n, const double* __restrict alpha_rad,
+                                 const double* __restrict mach, double* __restrict cl,
+                                 double* __restrict cd, double* __restrict cm) const noexcept {
+  const std::vector<double>& alphas = alpha_.nodes();
+  const std::vector<double>& machs = mach_.nodes();
+  constexpr double deg_per_rad = 180.0 / std::numbers::pi;
+  bool batch = alpha_.uniform() && mach_.uniform() && machs.size() >= 2;
+  for (std::size_t i = 0; i < n && batch; ++i) {
+    const double a = alpha_rad[i] * deg_per_rad;
+    batch = std::isfinite(alpha_rad[i]) && !std::isnan(mach[i]) && a >= alphas.front() &&
+            a <= alphas.back();
+  }
+  if (!batch) {
+    for (std::size_t i = 0; i < n; ++i) {
+      const airloads::AirfoilCoefficients c = coefficients(alpha_rad[i], mach[i]);
+      cl[i] = c.cl;
+      cd[i] = c.cd;
+      cm[i] = c.cm;
+    }
+    return;
+  }
+  // NodeGrid::lower, alpha_bracket, mach_bracket and the blend of coefficients(alpha, mach) on
+  // uniform grids, with the grids' fields in locals: the look-up of one element costs about
+  // half as much as through coefficients(alpha, mach), which reloads them for every element.
+  // Scalar on purpose: GCC vectorises this loop with gathers (-fopt-info-vec once the pointers
+  // are restrict), which was 2-3 % slower per revolution than scalar loads on the AMD EPYC
+  // measured (docs/comprehensive.md §9).
+  const double* const a_nodes = alphas.data();
+  const double* const a_inverse = alpha_.inverse_widths();
+  const double a_origin = alpha_.origin(), a_scale = alpha_.inverse_bin_width();
+  const auto a_last = static_cast<double>(alpha_.last_bin());
+  const double* const m_nodes = machs.data();
+  const double* const m_inverse = mach_.inverse_widths();
+  const double m_origin = mach_.origin(), m_scale = mach_.inverse_bin_width();
+  const auto m_last = static_cast<double>(mach_.last_bin());
+  const double m_low = machs.front(), m_high = machs.back();
+  const std::size_t n_mach = machs.size();
+  const double* const vl = cl_.data();
+  const double* const vd = cd_.data();
+  const double* const vm = cm_.data();
+  for (std::size_t i = 0; i < n; ++i) {
+    // The cell of lower(): u = (x - origin)/h clamped to [0, last] before the conversion, the
+    // same cell as the size_t clamp after it.
+    const double x = alpha_rad[i] * deg_per_rad;
+    const double ux = (x - a_origin) * a_scale;
+    const auto ia = static_cast<std::size_t>(std::min(std::max(ux, 0.0), a_last));
+    const double ta = (x - a_nodes[ia]) * a_inverse[ia];
+    const double y = std::clamp(mach[i], m_low, m_high);
+    const double uy = (y - m_origin) * m_scale;
+    const auto im = static_cast<std::size_t>(std::min(std::max(uy, 0.0), m_last));
+    const double tm = (y - m_nodes[im]) * m_inverse[im];
+    const std::size_t k00 = ia * n_mach + im, k01 = k00 + 1;
+    const std::size_t k10 = k00 + n_mach, k11 = k10 + 1;
+    cl[i] = (1.0 - tm) * ((1.0 - ta) * vl[k00] + ta * vl[k10]) +
+            tm * ((1.0 - ta) * vl[k01] + ta * vl[k11]);
+    cd[i] = (1.0 - tm) * ((1.0 - ta) * vd[k00] + ta * vd[k10]) +
+            tm * ((1.0 - ta) * vd[k01] + ta * vd[k11]);
+    cm[i] = (1.0 - tm) * ((1.0 - ta) * vm[k00] + ta * vm[k10]) +
+            tm * ((1.0 - ta) * vm[k01] + ta * vm[k11]);
   }
 }
 

@@ -49,6 +49,11 @@ class NodeGrid {
   explicit NodeGrid(std::vector<double> nodes);
   const std::vector<double>& nodes() const noexcept { return nodes_; }
   double inverse_width(std::size_t i) const noexcept { return inverse_width_[i]; }
+  const double* inverse_widths() const noexcept { return inverse_width_.data(); }
+  // The bin index of lower(): u = (x - origin) inverse_bin_width, clamped to [0, last_bin].
+  double origin() const noexcept { return origin_; }
+  double inverse_bin_width() const noexcept { return inverse_bin_width_; }
+  std::size_t last_bin() const noexcept { return last_bin_; }
   // Whether the nodes are equally spaced (to 1e-9 of the step).
   bool uniform() const noexcept { return uniform_; }
   // i with nodes[i] <= x < nodes[i+1] (i = n - 2 at x = nodes.back()); x inside the grid. On a
@@ -139,27 +144,35 @@ class AirfoilLookup {
     const Bracket a = alpha_bracket(alpha_, alpha_rad * (180.0 / std::numbers::pi));
     const Bracket m = mach_bracket(mach_, mach);
     const std::size_t n_mach = mach_.nodes().size();
-    const airloads::AirfoilCoefficients* v0 = values_.data() + a.i0 * n_mach;
-    const airloads::AirfoilCoefficients* v1 = values_.data() + a.i1 * n_mach;
-    const auto blend = [&](double airloads::AirfoilCoefficients::*c) {
-      const double at_col0 = (1.0 - a.t) * v0[m.i0].*c + a.t * v1[m.i0].*c;
-      const double at_col1 = (1.0 - a.t) * v0[m.i1].*c + a.t * v1[m.i1].*c;
+    const std::size_t k00 = a.i0 * n_mach + m.i0, k01 = a.i0 * n_mach + m.i1;
+    const std::size_t k10 = a.i1 * n_mach + m.i0, k11 = a.i1 * n_mach + m.i1;
+    const auto blend = [&](const std::vector<double>& v) {
+      const double at_col0 = (1.0 - a.t) * v[k00] + a.t * v[k10];
+      const double at_col1 = (1.0 - a.t) * v[k01] + a.t * v[k11];
       return (1.0 - m.t) * at_col0 + m.t * at_col1;
     };
-    return {blend(&airloads::AirfoilCoefficients::cl), blend(&airloads::AirfoilCoefficients::cd),
-            blend(&airloads::AirfoilCoefficients::cm)};
+    return {blend(cl_), blend(cd_), blend(cm_)};
   }
+  // The same at n points (alpha_rad[i], mach[i]) into cl, cd, cm, value for value (the same
+  // arithmetic). On a grid uniform in alpha and Mach (every C81 table here), with every alpha
+  // inside the table's range and every argument finite, in one loop with the grids' fields
+  // held in registers; otherwise, point by point.
+  void coefficients(std::size_t n, const double* __restrict alpha_rad,
+                    const double* __restrict mach, double* __restrict cl, double* __restrict cd,
+                    double* __restrict cm) const noexcept;
   const std::string& name() const noexcept { return name_; }
   // Whether the look-up grid is uniform in alpha and in Mach (the O(1) bracket).
   bool uniform_alpha() const noexcept { return alpha_.uniform(); }
   bool uniform_mach() const noexcept { return mach_.uniform(); }
-  std::size_t grid_size() const noexcept { return values_.size(); }
+  std::size_t grid_size() const noexcept { return cl_.size(); }
 
  private:
   std::string name_;
-  NodeGrid alpha_;                                     // merged alpha nodes (deg), refined
-  NodeGrid mach_;                                      // merged Mach nodes, refined
-  std::vector<airloads::AirfoilCoefficients> values_;  // row-major alpha x Mach
+  NodeGrid alpha_;  // merged alpha nodes (deg), refined
+  NodeGrid mach_;   // merged Mach nodes, refined
+  // cl, cd, cm at the nodes, each row-major alpha x Mach (one array per coefficient, so that a
+  // vectorised look-up gathers with unit scale).
+  std::vector<double> cl_, cd_, cm_;
 };
 
 // Lookups for every table of a rotor's airfoil set, keyed by airfoil id (stable addresses).

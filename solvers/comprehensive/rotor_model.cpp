@@ -118,6 +118,26 @@ Harmonics harmonics_of(const std::vector<double>& samples, int order) {
 // march repeats bit for bit (RotorModel.AcceleratedMarchReachesThePlainMarchsPeriodicState).
 using AlignedDoubles = std::vector<double, Eigen::aligned_allocator<double>>;
 
+// Consecutive elements [begin, end) looked up in one table without a blend (table: that table,
+// evaluated for the whole run at once), or blended between two (table null: point by point).
+struct AirfoilRun {
+  std::size_t begin = 0, end = 0;
+  const AirfoilLookup* table = nullptr;
+};
+
+std::vector<AirfoilRun> airfoil_runs(const BladeStations& elements) {
+  std::vector<AirfoilRun> runs;
+  for (std::size_t e = 0; e < elements.size(); ++e) {
+    const AirfoilBlend& a = elements.stations[e].airfoil;
+    const AirfoilLookup* table = a.outboard == nullptr ? a.inboard : nullptr;
+    if (runs.empty() || runs.back().table != table)
+      runs.push_back({e, e + 1, table});
+    else
+      runs.back().end = e + 1;
+  }
+  return runs;
+}
+
 // The air velocity of lifting_line_loads (PeriodicSolver): relative to the hub in the blade's
 // rotating azimuth frame (x radial, y tangential, z up, m/s), the shaft speed and tip speed, and
 // the control pitch at the blade's azimuth.
@@ -266,7 +286,9 @@ class PeriodicSolver {
       sin_twist_.push_back(std::sin(s.twist_rad));
       twist_.push_back(s.twist_rad);
       chord_.push_back(s.chord_m);
+      tip_loss_factor_.push_back(s.tip_loss_factor);
     }
+    airfoil_runs_ = airfoil_runs(elements);
     for (AlignedDoubles* v :
          {&flow_ut_, &flow_up_, &flow_speed_, &flow_alpha_, &flow_mach_, &flow_phi_, &flow_cos_,
           &flow_sin_, &flow_scale_, &flow_cl_, &flow_cd_, &flow_cm_})
@@ -552,15 +574,27 @@ class PeriodicSolver {
                   0.5 * density_, sound_, flow_alpha_.data(), flow_scale_.data(), flow_phi_.data(),
                   flow_cos_.data(), flow_sin_.data(), flow_mach_.data());
     const BladeStation* const stations = elements_.stations.data();
-    for (std::size_t e = 0; e < n; ++e) {
-      const BladeStation& s = stations[e];
-      const airloads::AirfoilCoefficients c = s.airfoil(flow_alpha_[e], flow_mach_[e]);
-      // Tip loss as a factor on the lift (tip_loss.hpp).
-      flow_cl_[e] = c.cl * (elements_.flow_dependent_tip_loss
-                                ? input_.tip_loss.factor(s.r_R, flow_phi_[e], blades_)
-                                : s.tip_loss_factor);
-      flow_cd_[e] = c.cd;
-      flow_cm_[e] = c.cm;
+    for (const AirfoilRun& run : airfoil_runs_) {
+      if (run.table != nullptr) {
+        run.table->coefficients(run.end - run.begin, &flow_alpha_[run.begin],
+                                &flow_mach_[run.begin], &flow_cl_[run.begin], &flow_cd_[run.begin],
+                                &flow_cm_[run.begin]);
+        continue;
+      }
+      for (std::size_t e = run.begin; e < run.end; ++e) {
+        const airloads::AirfoilCoefficients c = stations[e].airfoil(flow_alpha_[e], flow_mach_[e]);
+        flow_cl_[e] = c.cl;
+        flow_cd_[e] = c.cd;
+        flow_cm_[e] = c.cm;
+      }
+    }
+    // Tip loss as a factor on the lift (tip_loss.hpp).
+    if (elements_.flow_dependent_tip_loss) {
+      for (std::size_t e = 0; e < n; ++e)
+        flow_cl_[e] *= input_.tip_loss.factor(stations[e].r_R, flow_phi_[e], blades_);
+    } else {
+      for (std::size_t e = 0; e < n; ++e)
+        flow_cl_[e] *= tip_loss_factor_[e];
     }
     for (std::size_t e = 0; e < n; ++e) {
       const SectionMotion& m = motion_[e];
@@ -1018,6 +1052,8 @@ class PeriodicSolver {
   AlignedDoubles flow_ut_, flow_up_, flow_speed_, flow_alpha_, flow_mach_, flow_phi_, flow_cos_,
       flow_sin_, flow_scale_;
   AlignedDoubles flow_cl_, flow_cd_, flow_cm_;
+  std::vector<double> tip_loss_factor_;  // BladeStation::tip_loss_factor per element
+  std::vector<AirfoilRun> airfoil_runs_;
   std::vector<double> y_, stage_, k1_, k2_, k3_, k4_;
   std::vector<double> x_start_, x_end_, x_half_;  // inflow states of the step
   std::vector<double> history_y_, history_x_;

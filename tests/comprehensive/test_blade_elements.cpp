@@ -56,6 +56,38 @@ TEST(AirfoilLookup, TheC81TableRunsOnItsUniformRefinement) {
   EXPECT_EQ(lookup.grid_size(), 721u * 21u);  // -180:0.5:180 x 0:0.05:1
 }
 
+// The look-up of many points at once (the blade's elements) is the point look-up value for
+// value: the same arithmetic in another loop, so equal to the last bit. Batches inside the
+// table's alpha range and Mach clamped at both ends take the one-loop path; a batch with one
+// alpha that wraps, or a NaN, goes point by point.
+TEST(AirfoilLookup, ABatchEqualsThePointLookUpBitForBit) {
+  const AirfoilLookup lookup(*naca0012());
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> alpha(-pi, pi);
+  std::uniform_real_distribution<double> mach(-0.2, 1.3);
+  constexpr std::size_t n = 40;
+  std::vector<double> a(n), m(n), cl(n), cd(n), cm(n);
+  for (int batch = 0; batch < 500; ++batch) {
+    for (std::size_t i = 0; i < n; ++i) {
+      a[i] = alpha(rng);
+      m[i] = mach(rng);
+    }
+    if (batch % 5 == 1) a[7] = 3.0 * pi;  // wraps: point by point
+    if (batch % 5 == 2) m[3] = std::nan("");
+    lookup.coefficients(n, a.data(), m.data(), cl.data(), cd.data(), cm.data());
+    for (std::size_t i = 0; i < n; ++i) {
+      const airloads::AirfoilCoefficients expected = lookup.coefficients(a[i], m[i]);
+      if (std::isnan(expected.cl)) {
+        EXPECT_TRUE(std::isnan(cl[i]) && std::isnan(cd[i]) && std::isnan(cm[i]));
+        continue;
+      }
+      ASSERT_EQ(cl[i], expected.cl) << a[i] << " " << m[i];
+      ASSERT_EQ(cd[i], expected.cd) << a[i] << " " << m[i];
+      ASSERT_EQ(cm[i], expected.cm) << a[i] << " " << m[i];
+    }
+  }
+}
+
 TEST(AirfoilLookup, UniformRefinementKeepsTheNodesOrGivesUp) {
   // 0, 0.5, 2, 3.5: step 0.5, the given nodes bit for bit.
   const std::vector<double> nodes = {0.0, 0.5, 2.0, 3.5};
