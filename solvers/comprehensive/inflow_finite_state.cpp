@@ -1,7 +1,10 @@
 #include "solvers/comprehensive/inflow_finite_state.hpp"
 
 #include <algorithm>
+#include <bit>
 #include <cmath>
+#include <cstdint>
+#include <cstring>
 #include <stdexcept>
 #include <string>
 #include <utility>
@@ -22,6 +25,29 @@ inline void subtract_scaled(double* __restrict y, const double* __restrict x, do
                             Eigen::Index n) {
   for (Eigen::Index i = 0; i < n; ++i)
     y[i] -= x[i] * a;
+}
+
+// A key of a line of loads for project_cached: the bits of its first, middle and last entries,
+// mixed so that lines that share one of them still differ (equal lines have equal keys; unequal
+// lines are told apart by the full comparison).
+std::uint64_t line_key(std::span<const double> f) {
+  if (f.empty()) return 0;
+  const auto bits = [](double v) { return std::bit_cast<std::uint64_t>(v); };
+  return bits(f.front()) ^ std::rotl(bits(f[f.size() / 2]), 21) ^ std::rotl(bits(f.back()), 42);
+}
+
+// An SDIRK stage's right-hand side rhs = y0 + ratio (stage - y0) + hγ g / K over n states (no
+// stage term when stage is null), restrict-qualified so that it vectorises.
+void stage_right_side(Eigen::Index n, const double* __restrict y0, const double* __restrict stage,
+                      double ratio, const double* __restrict g, const double* __restrict mass,
+                      double hg, double* __restrict rhs) {
+  if (stage == nullptr) {
+    for (Eigen::Index k = 0; k < n; ++k)
+      rhs[k] = y0[k] + hg * g[k] / mass[k];
+    return;
+  }
+  for (Eigen::Index k = 0; k < n; ++k)
+    rhs[k] = y0[k] + ratio * (stage[k] - y0[k]) + hg * g[k] / mass[k];
 }
 
 // Partial pivoting: the row at or below k with the largest |entry| of column k (the first one of
@@ -360,6 +386,7 @@ void FiniteStateInflow::prepare_rotating(const BladeLoads& loads) {
     last_step_.factors = false;
     cached_loads_.resize(static_cast<Eigen::Index>(n_stations()), 3 * lines);
     cached_projections_.resize(n_p, 3 * lines);
+    cached_keys_.assign(static_cast<std::size_t>(3 * lines), 0);
     cached_count_ = 0;
     cached_next_ = 0;
   }
@@ -370,11 +397,37 @@ void FiniteStateInflow::prepare_rotating(const BladeLoads& loads) {
     project_cached(loads.thrust_per_span.subspan(at, n_r), start_projection_.col(b));
     if (has_end) project_cached(loads.thrust_per_span_end.subspan(at, n_r), end_projection_.col(b));
   }
+  if (!std::equal(loads.azimuth_rad.begin(), loads.azimuth_rad.end(), line_azimuths_.begin(),
+                  line_azimuths_.end())) {
+    line_azimuths_.assign(loads.azimuth_rad.begin(), loads.azimuth_rad.end());
+    line_cos_.resize(line_azimuths_.size());
+    line_sin_.resize(line_azimuths_.size());
+    for (std::size_t b = 0; b < line_azimuths_.size(); ++b) {
+      const double psi = line_azimuths_[b];
+      const double c = std::cos(psi);
+      const double s = std::sin(psi);
+      line_cos_[b] = c;
+      line_sin_[b] = s;
+    }
+  }
+}
+
+std::pair<double, double> FiniteStateInflow::time_rotation(double t) {
+  for (const TimeRotation& r : time_rotations_) {
+    if (r.t == t) return {r.cos_t, r.sin_t};
+  }
+  TimeRotation& r = time_rotations_[time_rotation_next_];
+  time_rotation_next_ = (time_rotation_next_ + 1) % time_rotations_.size();
+  r = {t, std::cos(t), std::sin(t)};
+  return {r.cos_t, r.sin_t};
 }
 
 void FiniteStateInflow::project_cached(std::span<const double> f, Eigen::Ref<Eigen::VectorXd> p) {
+  const std::uint64_t key = line_key(f);
+  const std::size_t bytes = f.size() * sizeof(double);
   for (Eigen::Index j = 0; j < cached_count_; ++j) {
-    if (std::equal(f.begin(), f.end(), cached_loads_.col(j).data())) {
+    if (cached_keys_[static_cast<std::size_t>(j)] == key &&
+        std::memcmp(f.data(), cached_loads_.col(j).data(), bytes) == 0) {
       p = cached_projections_.col(j);
       return;
     }
@@ -384,6 +437,7 @@ void FiniteStateInflow::project_cached(std::span<const double> f, Eigen::Ref<Eig
   cached_loads_.col(j) =
       Eigen::Map<const Eigen::VectorXd>(f.data(), static_cast<Eigen::Index>(f.size()));
   cached_projections_.col(j) = p;
+  cached_keys_[static_cast<std::size_t>(j)] = key;
   cached_next_ = (j + 1) % cached_loads_.cols();
   cached_count_ = std::min(cached_count_ + 1, cached_loads_.cols());
 }
@@ -394,20 +448,27 @@ void FiniteStateInflow::rotating_forces(const BladeLoads& loads, double t, doubl
   const bool has_end = !loads.thrust_per_span_end.empty();
   const double w = has_end ? t / dpsi : 0.0;
   const Eigen::Index lines = start_projection_.cols();
+  // Line b at ψ_b + t: cos and sin by angle addition from those of ψ_b and t.
+  const auto [cos_t, sin_t] = time_rotation(t);
   for (Eigen::Index b = 0; b < lines; ++b) {
+    const auto line = static_cast<std::size_t>(b);
+    const double cos_psi = line_cos_[line] * cos_t - line_sin_[line] * sin_t;
+    const double sin_psi = line_sin_[line] * cos_t + line_cos_[line] * sin_t;
     if (has_end) {
       line_projection_ = (1.0 - w) * start_projection_.col(b) + w * end_projection_.col(b);
-    } else {
-      line_projection_ = start_projection_.col(b);
     }
+    // Held loads: the start projection itself (a contiguous column, no copy).
+    const Eigen::Ref<const Eigen::VectorXd> projection =
+        has_end ? Eigen::Ref<const Eigen::VectorXd>(line_projection_)
+                : Eigen::Ref<const Eigen::VectorXd>(start_projection_.col(b));
     if (slot < 0) {
-      azimuth_factors(loads.azimuth_rad[static_cast<std::size_t>(b)] + t, line_factors_);
-      add_line_forces(line_projection_, line_factors_, loads.blades_per_line, g);
+      azimuth_factors(cos_psi, sin_psi, line_factors_);
+      add_line_forces(projection, line_factors_, loads.blades_per_line, g);
       continue;
     }
     auto column = step_factors_.col(slot * lines + b);
-    if (!reuse) azimuth_factors(loads.azimuth_rad[static_cast<std::size_t>(b)] + t, column);
-    add_line_forces(line_projection_, column, loads.blades_per_line, g);
+    if (!reuse) azimuth_factors(cos_psi, sin_psi, column);
+    add_line_forces(projection, column, loads.blades_per_line, g);
   }
 }
 
@@ -513,7 +574,7 @@ void FiniteStateInflow::stages(double h, const Eigen::VectorXd& g_gamma,
   const bool by_inverse = held_.valid && held_.factored_h == h;
   const auto solve_stage = [by_inverse](Block& b) {
     if (by_inverse) {
-      b.z.noalias() = b.inverse * b.rhs;
+      column_matvec(b.inverse.data(), b.size, b.size, b.rhs.data(), b.z.data());
     } else {
       b.z = b.rhs;
       lu_solve(b.system, b.pivots, b.z);
@@ -521,16 +582,15 @@ void FiniteStateInflow::stages(double h, const Eigen::VectorXd& g_gamma,
   };
   for (Block& b : blocks_) {
     b.y0 = y_.segment(b.offset, b.size);
-    for (Eigen::Index k = 0; k < b.size; ++k)
-      b.rhs(k) = b.y0(k) + hg * g_gamma(b.offset + k) / mass_(b.offset + k);
+    const double* const mass = mass_.data() + b.offset;
+    stage_right_side(b.size, b.y0.data(), nullptr, 0.0, g_gamma.data() + b.offset, mass, hg,
+                     b.rhs.data());
     solve_stage(b);
     // Y = L z = (L + D) z - D z = rhs - D z (D = hγ K^{-1}V, the system's diagonal shift): the
     // same stage value without the product with L.
     b.stage = b.rhs - b.shift.cwiseProduct(b.z);  // Y1
-    for (Eigen::Index k = 0; k < b.size; ++k) {
-      b.rhs(k) =
-          b.y0(k) + ratio * (b.stage(k) - b.y0(k)) + hg * g_end(b.offset + k) / mass_(b.offset + k);
-    }
+    stage_right_side(b.size, b.y0.data(), b.stage.data(), ratio, g_end.data() + b.offset, mass, hg,
+                     b.rhs.data());
     solve_stage(b);
     y_.segment(b.offset, b.size) = b.rhs - b.shift.cwiseProduct(b.z);
   }

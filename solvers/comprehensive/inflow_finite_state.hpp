@@ -22,11 +22,75 @@
 //            (second order in the window length: the exponential midpoint rule's argument).
 
 #include <Eigen/Core>
+#include <array>
+#include <cmath>
+#include <cstdint>
+#include <utility>
 #include <vector>
 
 #include "solvers/comprehensive/inflow_model.hpp"
 
 namespace rotorcouple::comprehensive {
+
+namespace finite_state_kernels {
+
+// Rows [0, W) of y = A x for column-major A (leading dimension lda, cols columns). Each y_i is
+// the sum of four partial sums s_q over the columns j = lead + q mod 4 (lead = cols mod 4; the
+// first lead columns go to s_0), each accumulated in column order, added as (s_0 + s_1) +
+// (s_2 + s_3): four independent dependency chains, in an order fixed by cols alone (the
+// fixed-size Eigen arrays are packets: two AVX-512 packets for W = 16).
+template <int W>
+inline void matvec_rows(const double* a, Eigen::Index lda, Eigen::Index cols, const double* x,
+                        double* y) {
+  using Rows = Eigen::Array<double, W, 1>;
+  using Column = Eigen::Map<const Rows>;
+  Rows s0 = Rows::Zero(), s1 = Rows::Zero(), s2 = Rows::Zero(), s3 = Rows::Zero();
+  const Eigen::Index lead = cols % 4;
+  for (Eigen::Index j = 0; j < lead; ++j)
+    s0 += Column(a + j * lda) * x[j];
+  for (Eigen::Index j = lead; j < cols; j += 4) {
+    const double* c = a + j * lda;
+    s0 += Column(c) * x[j];
+    s1 += Column(c + lda) * x[j + 1];
+    s2 += Column(c + 2 * lda) * x[j + 2];
+    s3 += Column(c + 3 * lda) * x[j + 3];
+  }
+  Eigen::Map<Rows> out(y);
+  out = (s0 + s1) + (s2 + s3);
+}
+
+// One row: out of line, since inlined into column_matvec's loop over the last rows GCC vectorises
+// that loop across rows with other roundings.
+[[gnu::noinline]] inline void matvec_row(const double* a, Eigen::Index lda, Eigen::Index cols,
+                                         const double* x, double* y) {
+  matvec_rows<1>(a, lda, cols, x, y);
+}
+
+}  // namespace finite_state_kernels
+
+// y = A x for a small dense column-major A (rows × cols, leading dimension rows), the kernel of
+// the finite-state models' products (Peters–He shape functions and projections, the stage
+// inverses). Rows go sixteen, eight, four, then one at a time (finite_state_kernels::matvec_rows),
+// a split fixed by the sizes, so the result does not depend on the alignment of the arrays
+// (tests/comprehensive/test_inflow_column_matvec.cpp): a march repeats bit for bit. Eigen's general
+// matrix-vector product splits its sums by alignment, and at these sizes its dispatch costs as
+// much as the product. y must not overlap A or x.
+inline void column_matvec(const double* a, Eigen::Index rows, Eigen::Index cols, const double* x,
+                          double* y) {
+  Eigen::Index i = 0;
+  for (; i + 16 <= rows; i += 16)
+    finite_state_kernels::matvec_rows<16>(a + i, rows, cols, x, y + i);
+  if (i + 8 <= rows) {
+    finite_state_kernels::matvec_rows<8>(a + i, rows, cols, x, y + i);
+    i += 8;
+  }
+  if (i + 4 <= rows) {
+    finite_state_kernels::matvec_rows<4>(a + i, rows, cols, x, y + i);
+    i += 4;
+  }
+  for (; i < rows; ++i)
+    finite_state_kernels::matvec_row(a + i, rows, cols, x, y + i);
+}
 
 class FiniteStateInflow : public InflowModel {
  public:
@@ -94,15 +158,19 @@ class FiniteStateInflow : public InflowModel {
   virtual void compute_forces(const BladeLoads& loads, Eigen::VectorXd& g) const = 0;
   // The same forces split for rotating loads (BladeLoads::rotating), whose azimuths change
   // during a step while their radial distribution does not: the azimuth-independent projection
-  // p of one line's loads f (size line_projection_size()), the azimuth factors a of a line at
-  // azimuth psi (size azimuth_factor_size(); Peters–He: cos or sin mψ per state), and g += (forces
-  // of a line with projection p and azimuth factors a standing for blades_per_line blades).
-  // Summed over the lines at their azimuths this is compute_forces. The factors are separate so
-  // that a corrector reuses its predictor's (same lines, same stage times).
+  // p of one line's loads f (size line_projection_size()), the azimuth factors a of a line at the
+  // azimuth ψ given by its cos ψ and sin ψ (size azimuth_factor_size(); Peters–He: cos or sin mψ
+  // per state), and g += (forces of a line with projection p and azimuth factors a standing for
+  // blades_per_line blades). Summed over the lines at their azimuths this is compute_forces. The
+  // factors are separate so that a corrector reuses its predictor's (same lines, same stage
+  // times); cos ψ and sin ψ are given so that a line at ψ_b + t is turned from ψ_b by angle
+  // addition with t (the same values to rounding, |Δ| <= 1e-15, without a sin/cos per line and
+  // stage time).
   virtual Eigen::Index line_projection_size() const = 0;
   virtual void project_line(std::span<const double> f, Eigen::Ref<Eigen::VectorXd> p) const = 0;
   virtual Eigen::Index azimuth_factor_size() const = 0;
-  virtual void azimuth_factors(double psi_rad, Eigen::Ref<Eigen::VectorXd> a) const = 0;
+  virtual void azimuth_factors(double cos_psi, double sin_psi,
+                               Eigen::Ref<Eigen::VectorXd> a) const = 0;
   virtual void add_line_forces(const Eigen::Ref<const Eigen::VectorXd>& p,
                                const Eigen::Ref<const Eigen::VectorXd>& a, double blades_per_line,
                                Eigen::VectorXd& g) const = 0;
@@ -144,7 +212,8 @@ class FiniteStateInflow : public InflowModel {
   void prepare_rotating(const BladeLoads& loads);
   // project_line through a cache of the last few lines: a predictor-corrector step projects the
   // same start lines twice, and a blade-symmetric march hands the other blades' stored lines of
-  // one step's end again as the next step's start. Equal loads give the identical projection.
+  // one step's end again as the next step's start. Equal loads (bit for bit) give the identical
+  // projection; a key of three entries per line rules most cached lines out without reading them.
   void project_cached(std::span<const double> f, Eigen::Ref<Eigen::VectorXd> p);
   // Forces of rotating loads (projected into start_projection_, end_projection_) a time t into
   // an advance of length dpsi. With slot >= 0 the lines' azimuth factors at that time are kept in
@@ -152,6 +221,9 @@ class FiniteStateInflow : public InflowModel {
   // (reuse true: the same azimuths and time as when they were kept).
   void rotating_forces(const BladeLoads& loads, double t, double dpsi, Eigen::VectorXd& g,
                        Eigen::Index slot = -1, bool reuse = false);
+  // cos t and sin t of a time t into an advance, from the last few times asked for (a march asks
+  // for the same γh, h and half window at every step).
+  std::pair<double, double> time_rotation(double t);
   // True when step() will use the held mass flow (its g_half is then not needed).
   bool held_mass_flow_applies() const;
 
@@ -169,8 +241,17 @@ class FiniteStateInflow : public InflowModel {
   // at the three times of a step, one interpolated projection.
   Eigen::MatrixXd start_projection_, end_projection_;
   Eigen::MatrixXd cached_loads_, cached_projections_;  // one line per column
+  std::vector<std::uint64_t> cached_keys_;             // line_key of each cached line
   Eigen::Index cached_count_ = 0, cached_next_ = 0;
   Eigen::VectorXd forces_half_, forces_gamma_, forces_end_, line_projection_, line_factors_;
+  // cos and sin of the rotating lines' start azimuths (prepare_rotating), for the azimuths in
+  // line_azimuths_; the last times of time_rotation with their cos and sin.
+  std::vector<double> line_azimuths_, line_cos_, line_sin_;
+  struct TimeRotation {
+    double t = 0.0, cos_t = 1.0, sin_t = 0.0;
+  };
+  std::array<TimeRotation, 4> time_rotations_{};
+  std::size_t time_rotation_next_ = 0;
   // The azimuth factors of the lines at the last single-step advance's stage times t + γh (slot
   // 0) and t + h (slot 1), for its corrector: one line per column.
   Eigen::MatrixXd step_factors_;

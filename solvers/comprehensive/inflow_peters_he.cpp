@@ -1,5 +1,6 @@
 #include "solvers/comprehensive/inflow_peters_he.hpp"
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <cstdlib>
@@ -34,6 +35,13 @@ void check_state_index(int m, int n) {
 
 constexpr int kMaxPolynomialOrder = 25;
 
+// g += scale (p a) entry by entry over n entries (restrict: the loop vectorises).
+void add_scaled_products(Eigen::Index n, double scale, const double* __restrict p,
+                         const double* __restrict a, double* __restrict g) {
+  for (Eigen::Index i = 0; i < n; ++i)
+    g[i] += scale * (p[i] * a[i]);
+}
+
 }  // namespace
 
 double peters_he_h(int m, int n) {
@@ -46,10 +54,12 @@ double peters_he_k(int m, int n) {
   return 2.0 / std::numbers::pi * peters_he_h(m, n);
 }
 
-double peters_he_gamma(int r, int j, int m, int n) {
-  check_state_index(r, j);
-  check_state_index(m, n);
-  const long double hh = std::sqrt(h_long(m, n) * h_long(r, j));
+namespace {
+
+// Γ_{jn}^{rm} of valid states with H_n^m = h_mn and H_j^r = h_rj given (peters_he_gamma; the
+// constructor takes the H of each state once instead of once per entry).
+double gamma_of_states(int r, int j, int m, int n, long double h_rj, long double h_mn) {
+  const long double hh = std::sqrt(h_mn * h_rj);
   const long double nn = static_cast<long double>(n);
   const long double jj = static_cast<long double>(j);
   if ((r + m) % 2 == 0) {
@@ -65,6 +75,14 @@ double peters_he_gamma(int r, int j, int m, int n) {
   const long double half_pi = std::numbers::pi_v<long double> / 2.0L;
   return static_cast<double>(half_pi * sgn /
                              (hh * std::sqrt((2.0L * nn + 1.0L) * (2.0L * jj + 1.0L))));
+}
+
+}  // namespace
+
+double peters_he_gamma(int r, int j, int m, int n) {
+  check_state_index(r, j);
+  check_state_index(m, n);
+  return gamma_of_states(r, j, m, n, h_long(r, j), h_long(m, n));
 }
 
 // ---- RadialShapeFunction ------------------------------------------------------------------------
@@ -140,6 +158,9 @@ PetersHeInflow::PetersHeInflow(const InflowOptions& options)
   set_means(mass_mean, area_mean);
 
   // Blocks: cosine (m >= 0) then sine (m >= 1); Γ and the powers of X precomputed per entry.
+  std::vector<long double> h(static_cast<std::size_t>(n_states));
+  for (std::size_t s = 0; s < h.size(); ++s)
+    h[s] = h_long(indices_[s].m, indices_[s].n);
   Eigen::Index offset = 0;
   for (int sine = 0; sine <= 1; ++sine) {
     Eigen::Index size = 0;
@@ -158,7 +179,9 @@ PetersHeInflow::PetersHeInflow(const InflowOptions& options)
       total_flow[static_cast<std::size_t>(row)] = a.m == 0 && (momentum || a.n == 1);
       for (Eigen::Index col = 0; col < size; ++col) {
         const StateIndex& b = indices_[static_cast<std::size_t>(offset + col)];
-        const double gamma = peters_he_gamma(a.m, a.n, b.m, b.n);
+        const double gamma =
+            gamma_of_states(a.m, a.n, b.m, b.n, h[static_cast<std::size_t>(offset + row)],
+                            h[static_cast<std::size_t>(offset + col)]);
         if (gamma == 0.0) continue;
         block.entries.push_back({row, col, a.m * (max_harmonic_ + 1) + b.m, gamma});
       }
@@ -167,13 +190,10 @@ PetersHeInflow::PetersHeInflow(const InflowOptions& options)
     influence_.push_back(std::move(block));
     offset += size;
   }
+  cosine_states_ = static_cast<Eigen::Index>(max_harmonic_ + 1) * radial_functions_;
   trig_.setZero(n_states);
-  coefficients_.setZero(n_states);
-  projection_.setZero(n_states);
-  harmonic_trig_.assign(2 * (static_cast<std::size_t>(max_harmonic_) + 1), 0.0);
-  for (const StateIndex& id : indices_)
-    trig_source_.push_back(static_cast<std::size_t>(id.m) +
-                           (id.sine ? static_cast<std::size_t>(max_harmonic_) + 1 : 0));
+  coefficients_.setZero(cosine_states_);
+  projection_.setZero(cosine_states_);
   pair_coefficient_.assign(static_cast<std::size_t>((max_harmonic_ + 1) * (max_harmonic_ + 1)),
                            0.0);
 }
@@ -192,36 +212,43 @@ void PetersHeInflow::on_stations_changed() {
   const std::vector<double>& r = station_r_R();
   const std::vector<double>& dr = station_dr_R();
   const auto n_r = static_cast<Eigen::Index>(r.size());
-  const auto n_s = static_cast<Eigen::Index>(indices_.size());
-  station_shape_.resize(n_r, n_s);
-  station_weights_.resize(n_r, n_s);
-  for (Eigen::Index s = 0; s < n_s; ++s) {
+  // The cosine states' shape functions: the sine state β_n^m shares α_n^m's φ_n^m.
+  const Eigen::Index n_shapes = cosine_states_;
+  station_shape_.resize(n_r, n_shapes);
+  station_weights_.resize(n_shapes, n_r);
+  for (Eigen::Index s = 0; s < n_shapes; ++s) {
     const RadialShapeFunction& phi = shapes_[static_cast<std::size_t>(s)];
     // τ_n^0 = ½ Σ f φ Δr, τ_n^{mc,ms} = Σ f φ {cos, sin} Δr (header: L̂ = π f).
     const double factor = phi.harmonic() == 0 ? 0.5 : 1.0;
     for (Eigen::Index i = 0; i < n_r; ++i) {
       station_shape_(i, s) = phi(r[static_cast<std::size_t>(i)]);
-      station_weights_(i, s) = factor * station_shape_(i, s) * dr[static_cast<std::size_t>(i)];
+      station_weights_(s, i) = factor * station_shape_(i, s) * dr[static_cast<std::size_t>(i)];
     }
   }
 }
 
 void PetersHeInflow::fill_trig(double psi_rad, double* out) const {
-  // cos m psi and sin m psi by the angle-addition recurrence, then gathered per state
-  // (trig_source_: the position of the state's cos or sin in harmonic_trig_).
-  const double c1 = std::cos(psi_rad);
-  const double s1 = std::sin(psi_rad);
-  const std::size_t harmonics = static_cast<std::size_t>(max_harmonic_) + 1;
-  double* const cos_m = harmonic_trig_.data();
-  double* const sin_m = cos_m + harmonics;
-  cos_m[0] = 1.0;
-  sin_m[0] = 0.0;
-  for (std::size_t m = 1; m < harmonics; ++m) {
-    cos_m[m] = cos_m[m - 1] * c1 - sin_m[m - 1] * s1;
-    sin_m[m] = sin_m[m - 1] * c1 + cos_m[m - 1] * s1;
+  fill_trig(std::cos(psi_rad), std::sin(psi_rad), out);
+}
+
+void PetersHeInflow::fill_trig(double c1, double s1, double* out) const {
+  // cos m psi and sin m psi by the angle-addition recurrence, each written to its states as it is
+  // formed (state order: cosine states m = 0..M, then sine states m = 1..M, radial_functions
+  // each), the recurrence in registers.
+  const auto per_harmonic = static_cast<std::size_t>(radial_functions_);
+  double* cos_states = out;
+  double* sin_states = out + (static_cast<std::size_t>(max_harmonic_) + 1) * per_harmonic;
+  std::fill_n(cos_states, per_harmonic, 1.0);
+  double c = 1.0, s = 0.0;
+  for (int m = 1; m <= max_harmonic_; ++m) {
+    const double c_next = c * c1 - s * s1;
+    s = s * c1 + c * s1;
+    c = c_next;
+    cos_states += per_harmonic;
+    std::fill_n(cos_states, per_harmonic, c);
+    std::fill_n(sin_states, per_harmonic, s);
+    sin_states += per_harmonic;
   }
-  for (std::size_t s = 0; s < trig_source_.size(); ++s)
-    out[s] = harmonic_trig_[trig_source_[s]];
 }
 
 void PetersHeInflow::assemble_influence(std::size_t block, double tan_half_skew,
@@ -250,32 +277,37 @@ void PetersHeInflow::assemble_influence(std::size_t block, double tan_half_skew,
 }
 
 void PetersHeInflow::compute_forces(const BladeLoads& loads, Eigen::VectorXd& g) const {
-  const auto n_r = static_cast<Eigen::Index>(n_stations());
   g.setZero();
   for (std::size_t line = 0; line < loads.azimuth_rad.size(); ++line) {
-    const Eigen::Map<const Eigen::VectorXd> f(loads.thrust_per_span.data() + line * n_stations(),
-                                              n_r);
-    projection_.noalias() = station_weights_.transpose() * f;
+    project_line(loads.thrust_per_span.subspan(line * n_stations(), n_stations()), projection_);
     fill_trig(loads.azimuth_rad[line], trig_.data());
-    g += projection_.cwiseProduct(trig_);
+    add_line_forces(projection_, trig_, loads.blades_per_line, g);  // g = ½ τ
   }
-  // g = ½ τ.
-  g *= 0.5 * loads.blades_per_line;
 }
 
 void PetersHeInflow::project_line(std::span<const double> f, Eigen::Ref<Eigen::VectorXd> p) const {
-  p.noalias() = station_weights_.transpose() *
-                Eigen::Map<const Eigen::VectorXd>(f.data(), static_cast<Eigen::Index>(f.size()));
+  // One value per shape function (the cosine states; the sine states share them). p is a column
+  // of the caller's projection store (contiguous, not overlapping f).
+  column_matvec(station_weights_.data(), station_weights_.rows(),
+                static_cast<Eigen::Index>(f.size()), f.data(), p.data());
 }
 
-void PetersHeInflow::azimuth_factors(double psi_rad, Eigen::Ref<Eigen::VectorXd> a) const {
-  fill_trig(psi_rad, a.data());
+void PetersHeInflow::azimuth_factors(double cos_psi, double sin_psi,
+                                     Eigen::Ref<Eigen::VectorXd> a) const {
+  fill_trig(cos_psi, sin_psi, a.data());
 }
 
 void PetersHeInflow::add_line_forces(const Eigen::Ref<const Eigen::VectorXd>& p,
                                      const Eigen::Ref<const Eigen::VectorXd>& a,
                                      double blades_per_line, Eigen::VectorXd& g) const {
-  g += (0.5 * blades_per_line) * p.cwiseProduct(a);  // g = ½ τ, as in compute_forces
+  // g = ½ τ, as in compute_forces. Cosine state s takes shape s; the sine states (from
+  // cosine_states_ on, m = 1..M) take the shapes of the cosine states m = 1..M (from R on).
+  const double scale = 0.5 * blades_per_line;
+  const Eigen::Index n_c = cosine_states_;
+  const Eigen::Index n_s = g.size() - n_c;
+  const Eigen::Index r = radial_functions_;
+  add_scaled_products(n_c, scale, p.data(), a.data(), g.data());
+  add_scaled_products(n_s, scale, p.data() + r, a.data() + n_c, g.data() + n_c);
 }
 
 double PetersHeInflow::induced_inflow_ratio(double r_R, double psi_rad) const {
@@ -291,9 +323,14 @@ double PetersHeInflow::induced_inflow_ratio(double r_R, double psi_rad) const {
 void PetersHeInflow::induced_inflow_on_stations(double psi_rad, std::span<double> out) const {
   if (out.size() != n_stations()) InflowModel::induced_inflow_on_stations(psi_rad, out);  // throws
   fill_trig(psi_rad, trig_.data());
-  coefficients_ = y_.cwiseProduct(trig_);
-  Eigen::Map<Eigen::VectorXd>(out.data(), static_cast<Eigen::Index>(out.size())).noalias() =
-      station_shape_ * coefficients_;
+  // Per shape function: α cos mψ + β sin mψ (m >= 1), α for m = 0.
+  const Eigen::Index n_c = cosine_states_;
+  const Eigen::Index n_s = y_.size() - n_c;
+  const Eigen::Index r = radial_functions_;
+  coefficients_ = y_.head(n_c).cwiseProduct(trig_.head(n_c));
+  coefficients_.segment(r, n_s) += y_.tail(n_s).cwiseProduct(trig_.tail(n_s));
+  column_matvec(station_shape_.data(), station_shape_.rows(), station_shape_.cols(),
+                coefficients_.data(), out.data());
 }
 
 }  // namespace rotorcouple::comprehensive

@@ -86,10 +86,11 @@ class PetersHeInflow : public FiniteStateInflow {
   void assemble_influence(std::size_t block, double tan_half_skew,
                           Eigen::MatrixXd& L) const override;
   void compute_forces(const BladeLoads& loads, Eigen::VectorXd& g) const override;
-  Eigen::Index line_projection_size() const override { return station_weights_.cols(); }
+  Eigen::Index line_projection_size() const override { return station_weights_.rows(); }
   void project_line(std::span<const double> f, Eigen::Ref<Eigen::VectorXd> p) const override;
   Eigen::Index azimuth_factor_size() const override { return trig_.size(); }
-  void azimuth_factors(double psi_rad, Eigen::Ref<Eigen::VectorXd> a) const override;
+  void azimuth_factors(double cos_psi, double sin_psi,
+                       Eigen::Ref<Eigen::VectorXd> a) const override;
   void add_line_forces(const Eigen::Ref<const Eigen::VectorXd>& p,
                        const Eigen::Ref<const Eigen::VectorXd>& a, double blades_per_line,
                        Eigen::VectorXd& g) const override;
@@ -108,19 +109,24 @@ class PetersHeInflow : public FiniteStateInflow {
   };
   // cos(mψ) or sin(mψ) of every state into out (size n_states).
   void fill_trig(double psi_rad, double* out) const;
+  // The same from cos psi and sin psi.
+  void fill_trig(double cos_psi, double sin_psi, double* out) const;
 
   int max_harmonic_;
   int radial_functions_;
   std::vector<StateIndex> indices_;
   std::vector<RadialShapeFunction> shapes_;
   std::vector<InfluenceBlock> influence_;
-  Eigen::MatrixXd station_shape_;    // φ_s(r_i): n_stations × n_states
-  Eigen::MatrixXd station_weights_;  // φ_s(r_i) Δr_i × (1/2 for m = 0): n_stations × n_states
-  mutable Eigen::VectorXd trig_;     // work: cos/sin(m ψ) per state
-  mutable Eigen::VectorXd coefficients_;          // work: state × trig
+  // The shape functions at the stations, one per (m, n): those of the cosine states, which the
+  // sine states share (β_n^m and α_n^m both go with φ_n^m).
+  Eigen::Index cosine_states_ = 0;  // (M + 1) × radial_functions
+  Eigen::MatrixXd station_shape_;   // φ_s(r_i): n_stations × cosine_states_
+  // φ_s(r_i) Δr_i × (1/2 for m = 0): cosine_states_ × n_stations, one station per column, so that
+  // the projection W^T f is a column_matvec (vectorised across the shapes).
+  Eigen::MatrixXd station_weights_;
+  mutable Eigen::VectorXd trig_;                  // work: cos/sin(m ψ) per state
+  mutable Eigen::VectorXd coefficients_;          // work: Σ state × trig per shape function
   mutable Eigen::VectorXd projection_;            // work: W^T f of one blade
-  mutable std::vector<double> harmonic_trig_;     // work: cos m psi (m = 0..M), then sin m psi
-  std::vector<std::size_t> trig_source_;          // per state: its entry of harmonic_trig_
   mutable std::vector<double> pair_coefficient_;  // work: c_{rm}(X), (M+1)² entries
 };
 

@@ -58,9 +58,10 @@ void PittPetersInflow::project_line(std::span<const double> f,
   p(1) = moment;
 }
 
-void PittPetersInflow::azimuth_factors(double psi_rad, Eigen::Ref<Eigen::VectorXd> a) const {
-  a(0) = std::sin(psi_rad);
-  a(1) = std::cos(psi_rad);
+void PittPetersInflow::azimuth_factors(double cos_psi, double sin_psi,
+                                       Eigen::Ref<Eigen::VectorXd> a) const {
+  a(0) = sin_psi;
+  a(1) = cos_psi;
 }
 
 void PittPetersInflow::add_line_forces(const Eigen::Ref<const Eigen::VectorXd>& p,

@@ -52,7 +52,8 @@ class PittPetersInflow : public FiniteStateInflow {
   Eigen::Index line_projection_size() const override { return 2; }
   void project_line(std::span<const double> f, Eigen::Ref<Eigen::VectorXd> p) const override;
   Eigen::Index azimuth_factor_size() const override { return 2; }
-  void azimuth_factors(double psi_rad, Eigen::Ref<Eigen::VectorXd> a) const override;
+  void azimuth_factors(double cos_psi, double sin_psi,
+                       Eigen::Ref<Eigen::VectorXd> a) const override;
   void add_line_forces(const Eigen::Ref<const Eigen::VectorXd>& p,
                        const Eigen::Ref<const Eigen::VectorXd>& a, double blades_per_line,
                        Eigen::VectorXd& g) const override;
