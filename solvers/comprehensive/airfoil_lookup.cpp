@@ -168,11 +168,10 @@ void AirfoilLookup::coefficients(std::size_t n, const double* __restrict alpha_r
     return;
   }
   // NodeGrid::lower, alpha_bracket, mach_bracket and the blend of coefficients(alpha, mach) on
-  // uniform grids, with the grids' fields in locals: the look-up of one element costs about
-  // half as much as through coefficients(alpha, mach), which reloads them for every element.
-  // Scalar on purpose: GCC vectorises this loop with gathers (-fopt-info-vec once the pointers
-  // are restrict), which was 2-3 % slower per revolution than scalar loads on the AMD EPYC
-  // measured (docs/comprehensive.md §9).
+  // uniform grids, with the grids' fields in locals, which the point look-up reloads for every
+  // element (3-5 % of a revolution, docs/comprehensive.md §9). The table's pointers are not
+  // restrict on purpose: with them GCC vectorises this loop with AVX-512 gathers (-fopt-info-vec),
+  // which was 2-3 % slower per revolution than scalar loads on the AMD EPYC measured.
   const double* const a_nodes = alphas.data();
   const double* const a_inverse = alpha_.inverse_widths();
   const double a_origin = alpha_.origin(), a_scale = alpha_.inverse_bin_width();

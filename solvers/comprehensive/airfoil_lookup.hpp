@@ -170,8 +170,8 @@ class AirfoilLookup {
   std::string name_;
   NodeGrid alpha_;  // merged alpha nodes (deg), refined
   NodeGrid mach_;   // merged Mach nodes, refined
-  // cl, cd, cm at the nodes, each row-major alpha x Mach (one array per coefficient, so that a
-  // vectorised look-up gathers with unit scale).
+  // cl, cd, cm at the nodes, each row-major alpha x Mach (one array per coefficient: a look-up
+  // reads each coefficient's four corners from its own array).
   std::vector<double> cl_, cd_, cm_;
 };
 
