@@ -5,6 +5,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <string>
 #include <type_traits>
 
 #include "test_rotor_cases.hpp"
@@ -327,33 +328,26 @@ TEST(RotorModel, RejectsBadInput) {
   ComprehensiveSettings settings;
   settings.inflow_model = "vortex-lattice";
   EXPECT_THROW(RotorModel(rotor.input(), settings), InflowInputError);
+  // The model must refuse the input with a ComprehensiveInputError at `location` naming `value`.
+  const auto expect_rejected = [](const RotorModelInput& in, const ComprehensiveSettings& s,
+                                  const std::string& location, const std::string& value) {
+    try {
+      const RotorModel model(in, s);
+      ADD_FAILURE() << location << " = " << value << " accepted";
+    } catch (const ComprehensiveInputError& error) {
+      EXPECT_EQ(error.location(), location);
+      EXPECT_EQ(error.value(), value);
+    }
+  };
   settings = ComprehensiveSettings{};
   settings.azimuth_steps = 4;
-  try {
-    const RotorModel model(rotor.input(), settings);
-    FAIL() << "4 azimuth steps accepted";
-  } catch (const ComprehensiveInputError& error) {
-    EXPECT_EQ(error.location(), "/azimuth_steps");
-    EXPECT_EQ(error.value(), "4");
-  }
+  expect_rejected(rotor.input(), settings, "/azimuth_steps", "4");
   settings = ComprehensiveSettings{};
   settings.mass_flow_window_steps = 0;
-  try {
-    const RotorModel model(rotor.input(), settings);
-    FAIL() << "a mass-flow window of 0 steps accepted";
-  } catch (const ComprehensiveInputError& error) {
-    EXPECT_EQ(error.location(), "/mass_flow_window_steps");
-    EXPECT_EQ(error.value(), "0");
-  }
+  expect_rejected(rotor.input(), settings, "/mass_flow_window_steps", "0");
   RotorModelInput in = rotor.input();
   in.geometry.sections[1].airfoil = "sc1095";
-  try {
-    const RotorModel model(in, ComprehensiveSettings{});
-    FAIL() << "missing airfoil accepted";
-  } catch (const ComprehensiveInputError& error) {
-    EXPECT_EQ(error.location(), "/geometry/sections/1/airfoil");
-    EXPECT_EQ(error.value(), "sc1095");
-  }
+  expect_rejected(in, ComprehensiveSettings{}, "/geometry/sections/1/airfoil", "sc1095");
   const RotorModel model(rotor.input(), prescribed_inflow(0.02));
   FlightCondition f = hover();
   f.atmosphere.density_kg_m3 = -1.0;

@@ -6,6 +6,7 @@
 #include <numbers>
 #include <string>
 #include <variant>
+#include <vector>
 
 #include "airloads/angle_units.hpp"
 #include "coupler/cfd_setup.hpp"
@@ -57,6 +58,25 @@ comprehensive::RotorSolution solve(const Case& c, const std::optional<airloads::
   comprehensive::SolveOptions options;
   options.output_grid = grid;
   return models[0].solve(rotor_controls(c.rotors[0]), rotor_flight_condition(c, 0), options);
+}
+
+// Building a flow of type Flow from `settings` must fail with an Error that names the case file,
+// `location` and `value`, and says the body must hold `expected` (a body outside the domain is
+// known only once the grid exists, and reported by its pointer in the case file).
+template <class Flow, class Error, class Settings>
+void expect_body_rejected(const Settings& settings, const airloads::FlowConditions& flow,
+                          const std::vector<airloads::RotorGeometry>& rotors,
+                          const std::string& location, const std::string& value,
+                          const std::string& expected) {
+  try {
+    const Flow flow_with_lost_body(settings, flow, rotors, {300.0});
+    ADD_FAILURE() << "a body outside the domain was accepted: " << value;
+  } catch (const Error& e) {
+    EXPECT_EQ(e.file(), setup_case_path.string());
+    EXPECT_EQ(e.location(), location);
+    EXPECT_EQ(e.value(), value);
+    EXPECT_NE(e.expected().find(expected), std::string::npos) << e.what();
+  }
 }
 
 }  // namespace
@@ -262,15 +282,9 @@ TEST(CfdSetup, FvBodiesReachTheSolverAndABodyThatBlocksNoCellIsNamedByItsCasePoi
   const fv::DiskFlowSettings lost =
       fv_adapter_settings(parse(case_text("cosine", outside)), fv::DiskLoadMode::blade_element)
           .flow;
-  try {
-    const fv::ActuatorDiskFlow flow_with_lost_body(lost, flow, rotors, {300.0});
-    FAIL() << "a body outside the domain was accepted";
-  } catch (const fv::FvInputError& e) {
-    EXPECT_EQ(e.file(), setup_case_path.string());
-    EXPECT_EQ(e.location(), "/cfd/fv/bodies/1");
-    EXPECT_EQ(e.value(), "box (40, -0.25, -0.9) .. (41, 0.25, -0.3) m");
-    EXPECT_NE(e.expected().find("at least one cell centre"), std::string::npos) << e.what();
-  }
+  expect_body_rejected<fv::ActuatorDiskFlow, fv::FvInputError>(
+      lost, flow, rotors, "/cfd/fv/bodies/1", "box (40, -0.25, -0.9) .. (41, 0.25, -0.3) m",
+      "at least one cell centre");
 }
 
 TEST(CfdSetup, LbmBodiesReachTheLatticeAndABodyThatHoldsNoCellIsNamedByItsCasePointer) {
@@ -324,15 +338,9 @@ TEST(CfdSetup, LbmBodiesReachTheLatticeAndABodyThatHoldsNoCellIsNamedByItsCasePo
   const lbm::DiskFlowSettings lost =
       lbm_adapter_settings(parse(case_text("cosine", outside)), lbm::DiskLoadMode::blade_element)
           .flow;
-  try {
-    const lbm::ActuatorDiskFlow flow_with_lost_body(lost, flow, rotors, {300.0});
-    FAIL() << "a body outside the lattice was accepted";
-  } catch (const lbm::LbmInputError& e) {
-    EXPECT_EQ(e.file(), setup_case_path.string());
-    EXPECT_EQ(e.location(), "/cfd/lbm/bodies/0");
-    EXPECT_EQ(e.value(), "sphere at (40, 0, 0) m, radius 0.3 m");
-    EXPECT_NE(e.expected().find("at least one lattice cell centre"), std::string::npos) << e.what();
-  }
+  expect_body_rejected<lbm::ActuatorDiskFlow, lbm::LbmInputError>(
+      lost, flow, rotors, "/cfd/lbm/bodies/0", "sphere at (40, 0, 0) m, radius 0.3 m",
+      "at least one lattice cell centre");
 }
 
 TEST(CfdSetup, CfdLoadBlockIsValidated) {
