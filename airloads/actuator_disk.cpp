@@ -149,16 +149,28 @@ BladeVelocities blade_velocities(const HubFrame& frame, double omega_rad_s, doub
   return v;
 }
 
-BladeElementDisk::BladeElementDisk(const RotorDiskState& state, const AtmosphereState& atmosphere)
+BladeElementDisk::BladeElementDisk(const RotorDiskState& state, const AtmosphereState& atmosphere,
+                                   const DiskTipTreatment& tip_treatment,
+                                   const Eigen::Vector3d& wind_m_s)
     : frame_(state.hub_frame()),
       grid_(state.grid),
       motion_(state.motion),
       tip_loss_(state.tip_loss),
+      tip_treatment_(tip_treatment),
       blades_(state.geometry.blades),
       radius_m_(state.geometry.radius_m),
       omega_rad_s_(state.omega_rad_s),
       density_kg_m3_(atmosphere.density_kg_m3),
       speed_of_sound_m_s_(atmosphere.speed_of_sound_m_s) {
+  if (tip_treatment_.corrects_inflow()) {
+    TipLossParameters p;
+    p.prandtl_root_loss = tip_treatment_.root_loss;
+    p.root_r_R = grid_.root_r_R();
+    prandtl_ = TipLoss::from_name("prandtl", p);
+    const Eigen::Vector3d e_z = frame_.thrust_axis();
+    wind_climb_m_s_ = -wind_m_s.dot(e_z);
+    wind_in_plane_m_s_ = (wind_m_s - wind_m_s.dot(e_z) * e_z).norm();
+  }
   const RotorGeometry& g = state.geometry;
   std::vector<std::string> ids;  // airfoil id of tables_[n]
   auto table_index = [&](std::size_t section) {
@@ -236,16 +248,81 @@ BladeElementDisk::PointResult BladeElementDisk::evaluate(
   flow.chord_m = s.chord_m;
   flow.density_kg_m3 = density_kg_m3_;
   flow.speed_of_sound_m_s = speed_of_sound_m_s_;
+  if (tip_treatment_.corrects_inflow())
+    flow.perpendicular_velocity_m_s = blade_perpendicular_velocity(station, flow);
   const SectionKinematics kin = section_kinematics(flow);
   AirfoilCoefficients c = coefficients(station, kin.alpha_rad, kin.mach);
-  // Tip loss as a factor on the lift, as in the comprehensive module (tip_loss.hpp).
-  c.cl *= tip_loss_factor(station, kin.inflow_angle_rad);
+  // "lift-factor": the rotor's tip loss as a factor on the lift, as in the comprehensive module
+  // (tip_loss.hpp). "prandtl-inflow" has put the tip into the inflow instead.
+  if (tip_treatment_.model == DiskTipModel::lift_factor)
+    c.cl *= tip_loss_factor(station, kin.inflow_angle_rad);
   PointResult out;
   out.airloads = section_airloads(kin, c);
   const double factor = disk_area_factor(blades_, s.r_m);
   out.thrust_Pa = factor * out.airloads.forces.thrust_N_per_m;
   out.in_plane_Pa = factor * out.airloads.forces.in_plane_N_per_m;
   return out;
+}
+
+double BladeElementDisk::blade_perpendicular_velocity(std::size_t station, SectionFlow flow) const {
+  // F = 0 at the tip (and the root) itself: the floor keeps 1/F finite there; the root solve then
+  // drives the section to (almost) no load, which is the limit F -> 0.
+  constexpr double min_factor = 1e-3;
+  const Station& s = stations_[station];
+  const double r_R = grid_.r_R(station);
+  const double area_factor = disk_area_factor(blades_, s.r_m);
+  const double up_sampled = flow.perpendicular_velocity_m_s;
+  // The disk's edge deficit, replaced by the momentum inflow (edge-corrected only; 0 otherwise).
+  const double edge_deficit = 1.0 - tip_treatment_.edge_response(r_R, grid_.tip_r_R());
+  // h(U_P) = U_P - U_P,sampled - (1 - E + 1/F - 1) v_own(p_z(U_P)), with F from the helix angle of
+  // the blade's own wake, phi_w = atan((V_n + v_own) / U_T): the trailed sheets descend with the
+  // momentum value of the blade's load, not with the local velocity of the disk flow (which the
+  // disk's own edge vortex turns into an upwash at the tip, docs/tip-treatment.md). More downwash
+  // lowers the load, so v_own, phi_w and 1/F - 1 all fall: h grows monotonically and has one root.
+  // (F from the section's own inflow angle would fall as U_P grows and give h several roots.)
+  auto h = [&](double up) {
+    flow.perpendicular_velocity_m_s = up;
+    const SectionKinematics kin = section_kinematics(flow);
+    const SectionAirloads a = section_airloads(kin, coefficients(station, kin.alpha_rad, kin.mach));
+    const double v_own = momentum_induced_velocity(
+        area_factor * a.forces.thrust_N_per_m, density_kg_m3_, wind_in_plane_m_s_, wind_climb_m_s_);
+    const double wake_angle = std::atan2(wind_climb_m_s_ + v_own, flow.tangential_velocity_m_s);
+    const double F = std::max(prandtl_.factor(r_R, wake_angle, blades_), min_factor);
+    return up - up_sampled - (edge_deficit + 1.0 / F - 1.0) * v_own;
+  };
+  const double scale = std::max(std::fabs(flow.tangential_velocity_m_s), 1e-6);
+  double a = up_sampled, ha = h(a);
+  if (ha == 0.0) return a;
+  // Bracket: step away from the sampled value against the sign of h, doubling the step.
+  double step = (ha < 0.0 ? 1.0 : -1.0) * 0.01 * scale;
+  double b = a + step, hb = h(b);
+  for (int n = 0; n < 60 && (ha < 0.0) == (hb < 0.0); ++n) {
+    a = b;
+    ha = hb;
+    step *= 2.0;
+    b = a + step;
+    hb = h(b);
+  }
+  if ((ha < 0.0) == (hb < 0.0)) return up_sampled;  // no sign change: leave the section as sampled
+  // Illinois regula falsi (Dowell & Jarratt, BIT 11, 1971): superlinear, never leaves the bracket.
+  int side = 0;
+  for (int n = 0; n < 100; ++n) {
+    const double c = (a * hb - b * ha) / (hb - ha);
+    const double hc = h(c);
+    if (std::fabs(hc) <= 1e-10 * scale || std::fabs(b - a) <= 1e-12 * scale) return c;
+    if ((hc < 0.0) == (hb < 0.0)) {
+      b = c;
+      hb = hc;
+      if (side == -1) ha *= 0.5;
+      side = -1;
+    } else {
+      a = c;
+      ha = hc;
+      if (side == 1) hb *= 0.5;
+      side = 1;
+    }
+  }
+  return (a * hb - b * ha) / (hb - ha);
 }
 
 DiskLoad BladeElementDisk::evaluate(const std::vector<Eigen::Vector3d>& air_velocity_m_s,

@@ -29,6 +29,7 @@
 #include "airloads/airload_map.hpp"
 #include "airloads/atmosphere.hpp"
 #include "airloads/disk_grid.hpp"
+#include "airloads/disk_tip_treatment.hpp"
 #include "airloads/rotor_disk.hpp"
 #include "airloads/section_aerodynamics.hpp"
 
@@ -111,14 +112,19 @@ BladeVelocities blade_velocities(const HubFrame& frame, double omega_rad_s, doub
                                  const Eigen::Vector3d& air_velocity_m_s) noexcept;
 
 // Blade-element evaluation of one rotor on its exchange grid: chord, airfoil blend and tip-loss
-// factor per station are fixed at construction; pitch and flap come from state.motion.
+// factor per station are fixed at construction; pitch and flap come from state.motion. The tip
+// and root treatment (disk_tip_treatment.hpp) is either the rotor's tip-loss factor on the lift
+// or Prandtl's F on the inflow; the latter needs the free stream (case frame, m/s) to tell the
+// induced part of the sampled velocity from the rest.
 class BladeElementDisk {
  public:
   // Throws AirloadsInputError if a section names an airfoil that state.airfoils lacks.
-  BladeElementDisk(const RotorDiskState& state, const AtmosphereState& atmosphere);
+  BladeElementDisk(const RotorDiskState& state, const AtmosphereState& atmosphere,
+                   const DiskTipTreatment& tip_treatment = {},
+                   const Eigen::Vector3d& wind_m_s = Eigen::Vector3d::Zero());
 
   struct PointResult {
-    SectionAirloads airloads;  // loads after the tip-loss factor on the lift
+    SectionAirloads airloads;  // loads after the tip treatment (lift factor or inflow)
     double thrust_Pa = 0.0;    // p_z = N_b/(2 pi r) F_z
     double in_plane_Pa = 0.0;  // p_x = N_b/(2 pi r) F_x
   };
@@ -134,6 +140,7 @@ class BladeElementDisk {
   // bracketing sections (as the comprehensive module does).
   AirfoilCoefficients coefficients(std::size_t station, double alpha_rad, double mach) const;
   double tip_loss_factor(std::size_t station, double inflow_angle_rad) const;
+  const DiskTipTreatment& tip_treatment() const { return tip_treatment_; }
 
  private:
   struct Station {
@@ -143,10 +150,17 @@ class BladeElementDisk {
     std::size_t outboard = 0;  // blended with weight outboard_weight (0: inboard only)
     double outboard_weight = 0.0;
   };
+  // prandtl_inflow: the U_P at which U_P = U_P,sampled + (1/F - 1) v_own (disk_tip_treatment.hpp)
+  // holds at the section of `flow` (whose U_P is the sampled one).
+  double blade_perpendicular_velocity(std::size_t station, SectionFlow flow) const;
   HubFrame frame_;
   DiskGrid grid_;
   BladeMotionMaps motion_;
   TipLoss tip_loss_;
+  DiskTipTreatment tip_treatment_;
+  TipLoss prandtl_;              // prandtl_inflow: F with the root factor if asked for
+  double wind_climb_m_s_ = 0.0;  // free stream along -e_z (+ climb)
+  double wind_in_plane_m_s_ = 0.0;
   int blades_ = 0;
   double radius_m_ = 0.0;
   double omega_rad_s_ = 0.0;

@@ -117,6 +117,11 @@ constexpr std::array<EnumName<CfdLoadMode>, 3> cfd_load_modes{{
     {"trim-airloads", CfdLoadMode::trim_airloads},
     {"uniform", CfdLoadMode::uniform},
 }};
+constexpr std::array<EnumName<airloads::DiskTipModel>, 3> disk_tip_models{{
+    {"lift-factor", airloads::DiskTipModel::lift_factor},
+    {"prandtl-inflow", airloads::DiskTipModel::prandtl_inflow},
+    {"edge-corrected", airloads::DiskTipModel::edge_corrected},
+}};
 constexpr std::array<EnumName<PressureVelocityCoupling>, 1> pressure_velocity_couplings{{
     {"simple", PressureVelocityCoupling::simple},
 }};
@@ -954,6 +959,36 @@ CfdLoadSettings read_cfd_load(std::optional<JsonObjectReader> in, std::size_t ro
   return s;
 }
 
+airloads::DiskTipTreatment read_tip_treatment(std::optional<JsonObjectReader> in) {
+  airloads::DiskTipTreatment s;
+  if (!in) return s;
+  s.model = in->optional_enum("model", s.model, names(disk_tip_models),
+                              "tip and root treatment of the CFD's blade elements at the disk "
+                              "(docs/tip-treatment.md)");
+  const std::string model(name_in(disk_tip_models, s.model));
+  if (s.corrects_inflow()) {
+    s.root_loss = in->optional_bool("root_loss", true,
+                                    "Prandtl's root factor at the root cutout as well as the tip");
+  } else {
+    in->forbid("root_loss",
+               "it is a setting of the inflow treatments (model is \"" + model + "\")");
+  }
+  if (s.model == airloads::DiskTipModel::edge_corrected) {
+    // Measured on a uniformly loaded hover disk at 12, 16 and 24 cells/R (docs/tip-treatment.md).
+    s.edge_half_width_R = in->optional_number(
+        "edge_half_width_R", s.edge_half_width_R, Range::open_closed(0.0, 0.5), "R",
+        "distance from the tip at which the disk's inflow is half its interior value");
+    s.edge_transition_R =
+        in->optional_number("edge_transition_R", s.edge_transition_R, Range::open_closed(0.0, 0.2),
+                            "R", "width of the logistic transition of the disk's edge response");
+  } else {
+    for (std::string_view key : {"edge_half_width_R", "edge_transition_R"})
+      in->forbid(key, "it is an \"edge-corrected\" setting (model is \"" + model + "\")");
+  }
+  in->finish();
+  return s;
+}
+
 FvSettings read_fv(JsonObjectReader in) {
   FvSettings s;
   s.cells_per_radius = static_cast<int>(in.optional_integer(
@@ -1030,6 +1065,8 @@ CfdSettings read_cfd(std::optional<JsonObjectReader> in, const std::filesystem::
   s.solver = in->optional_enum("solver", CfdSolver::none, names(cfd_solvers), "CFD solver");
   s.load =
       read_cfd_load(in->optional_object("load", "disk loading of `rotorcouple cfd`"), rotor_count);
+  s.tip_treatment = read_tip_treatment(in->optional_object(
+      "tip_treatment", "tip and root treatment of the built-in CFD's blade elements"));
   if (auto lbm = in->optional_object("lbm", "lattice-Boltzmann settings"))
     s.lbm = read_lbm(std::move(*lbm));
   if (auto fv = in->optional_object("fv", "finite-volume settings")) s.fv = read_fv(std::move(*fv));

@@ -18,6 +18,7 @@
 
 #include "airloads/airfoil_table.hpp"
 #include "airloads/atmosphere.hpp"
+#include "airloads/disk_tip_treatment.hpp"
 #include "airloads/input_error.hpp"
 #include "airloads/json_input.hpp"
 #include "airloads/rotor_geometry.hpp"
@@ -355,6 +356,9 @@ struct CfdSettings {
   std::optional<FvSettings> fv;
   std::optional<FileAdapterSettings> file;
   CfdLoadSettings load;
+  // How the built-in solvers' blade elements at the disk treat the tip and the root
+  // (/cfd/tip_treatment; airloads/disk_tip_treatment.hpp, docs/tip-treatment.md).
+  airloads::DiskTipTreatment tip_treatment;
 };
 
 // ---- coupling and output ------------------------------------------------------------------------

@@ -136,6 +136,7 @@ adapters::LbmAdapterSettings lbm_adapter_settings(const Case& c, lbm::DiskLoadMo
   f.precision =
       s.precision == Precision::single_precision ? lbm::Precision::Float : lbm::Precision::Double;
   f.kernel_width_cells = s.kernel_width_cells;
+  f.tip_treatment = c.cfd.tip_treatment;
   f.sponge_cells = s.sponge_cells;
   f.sponge_strength = s.sponge_strength;
   f.steady_tolerance = s.steady_tolerance;
@@ -188,6 +189,7 @@ adapters::FvAdapterSettings fv_adapter_settings(const Case& c, fv::DiskLoadMode 
     f.fine_hi_R(a) = std::min(f.fine_hi_R(a), 0.5 * f.domain_hi_R(a));
   }
   f.growth_ratio = s.stretching_ratio;
+  f.tip_treatment = c.cfd.tip_treatment;
   f.steady_tolerance = s.steady_tolerance;
   f.max_iterations = s.max_iterations;
   f.kernel_width_cells = s.kernel_width_cells;

@@ -405,7 +405,8 @@ DiskFlowRun ActuatorDiskFlow::run(const std::vector<airloads::RotorDiskState>& r
         r.airloads = st.total_airloads;
         break;
       case DiskLoadMode::blade_element:
-        r.blade_element = std::make_unique<airloads::BladeElementDisk>(st, atm);
+        r.blade_element = std::make_unique<airloads::BladeElementDisk>(
+            st, atm, settings_.tip_treatment, conditions_.wind_m_s);
         sample_disk(n);
         r.evaluated = r.blade_element->evaluate(r.air, &r.airloads);
         break;

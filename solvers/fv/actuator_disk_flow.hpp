@@ -53,6 +53,8 @@ struct DiskFlowSettings {
   Eigen::Vector3d domain_hi_R{12.0, 12.0, 10.0};
   double growth_ratio = 1.15;
   DomainBoundaries boundaries = DomainBoundaries::free_air;
+  // How the blade elements at the disk treat the tip and the root (blade-element loads only).
+  airloads::DiskTipTreatment tip_treatment;
   // U_ref R / nu. 100: higher values have no stable steady laminar wake on these grids (the
   // residuals stall at 1e-2 from Re 300 up; docs/fv.md "Effective Reynolds number").
   double reynolds_number = 100.0;

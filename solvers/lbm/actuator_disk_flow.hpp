@@ -78,6 +78,8 @@ struct DiskFlowSettings {
   // "/cfd/lbm/bodies" (body n is then ".../n"). Empty file: in-memory settings.
   std::string bodies_file;
   std::string bodies_location = "DiskFlowSettings::bodies";
+  // How the blade elements at the disk treat the tip and the root (blade-element loads only).
+  airloads::DiskTipTreatment tip_treatment;
   double max_lattice_velocity = 0.1;  // |V_inf| + 2 v_h maps to this (units.hpp)
   double relaxation_time = 0.505;     // tau; lattice viscosity (tau - 1/2)/3
   double smagorinsky_constant = 0.1;

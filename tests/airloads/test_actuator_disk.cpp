@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <limits>
 #include <numbers>
 
 #include "airloads/actuator_disk.hpp"
@@ -199,7 +200,7 @@ TEST(ActuatorDiskBladeElement, VelocitiesInHoverAndForwardFlight) {
 TEST(ActuatorDiskBladeElement, HoverSectionReproducesSectionAirloads) {
   const RotorDiskState s = hover_state();
   const AtmosphereState atm = atmosphere_from_density_and_speed_of_sound(1.2, 340.0);
-  const BladeElementDisk disk(s, atm);
+  const BladeElementDisk disk(s, atm, DiskTipTreatment{DiskTipModel::lift_factor});
   const Eigen::Vector3d still_air = Eigen::Vector3d::Zero();
   const std::size_t i = 3, k = 2;
   const BladeElementDisk::PointResult p = disk.evaluate(i, k, still_air);
@@ -238,6 +239,82 @@ TEST(ActuatorDiskBladeElement, HoverSectionReproducesSectionAirloads) {
   EXPECT_NEAR(map.M2cn(3, 2), p.airloads.mach_scaled.mach2_cn, 1e-15);
   // Hover in still air is axisymmetric.
   EXPECT_LT((load.thrust_Pa.col(0) - load.thrust_Pa.col(5)).abs().maxCoeff(), 1e-9);
+}
+
+// The inflow treatments (disk_tip_treatment.hpp) at one section of the hover disk: the section
+// must see U_P = U_P,sampled + (1 - E + 1/F - 1) v_own, with v_own the momentum inflow of its own
+// load and F Prandtl's tip x root factor at the helix angle atan(v_own / U_T), and carry the
+// unscaled section loads at that U_P. The identity is what the root solve enforces, so it holds to
+// the solver's tolerance (1e-10 U_T), far below the 1e-7 asked for.
+TEST(ActuatorDiskBladeElement, InflowTreatmentsSatisfyTheirDefiningRelation) {
+  const RotorDiskState s = hover_state();
+  const AtmosphereState atm = atmosphere_from_density_and_speed_of_sound(1.2, 340.0);
+  TipLossParameters prandtl;
+  prandtl.prandtl_root_loss = true;
+  prandtl.root_r_R = s.grid.root_r_R();
+  const TipLoss F = TipLoss::from_name("prandtl", prandtl);
+  for (const DiskTipModel model : {DiskTipModel::prandtl_inflow, DiskTipModel::edge_corrected}) {
+    const DiskTipTreatment treatment{model};
+    const BladeElementDisk disk(s, atm, treatment);
+    // A sampled downwash of 3 m/s; station 5 of 7 is at 0.85 R, inside the edge zone.
+    const Eigen::Vector3d air(0.0, 0.0, -3.0);
+    for (const std::size_t i : {std::size_t{2}, std::size_t{5}}) {
+      const BladeElementDisk::PointResult p = disk.evaluate(i, 1, air);
+      const double r_R = s.grid.r_R(i);
+      const double r = r_R * s.geometry.radius_m;
+      const BladeVelocities v =
+          blade_velocities(s.hub_frame(), s.omega_rad_s, r, s.grid.psi_rad(1), 0.03, 0.0, air);
+      const double up = v.tangential_m_s * std::tan(p.airloads.inflow_angle_rad);
+      const double v_own = std::sqrt(p.thrust_Pa / (2.0 * 1.2));
+      const double f = F.factor(r_R, std::atan2(v_own, v.tangential_m_s), 3);
+      const double edge = 1.0 - treatment.edge_response(r_R, s.grid.tip_r_R());
+      EXPECT_NEAR(up, v.perpendicular_m_s + (edge + 1.0 / f - 1.0) * v_own, 1e-7)
+          << to_string(model) << " station " << i;
+      EXPECT_GT(up, v.perpendicular_m_s);  // the treatment only adds downwash to a thrusting disk
+      // The loads are those of the section at that U_P, with the lift not scaled.
+      SectionFlow flow;
+      flow.tangential_velocity_m_s = v.tangential_m_s;
+      flow.perpendicular_velocity_m_s = up;
+      flow.pitch_rad = 0.12;
+      flow.chord_m = s.geometry.chord_m(r_R);
+      flow.density_kg_m3 = 1.2;
+      flow.speed_of_sound_m_s = 340.0;
+      const SectionKinematics kin = section_kinematics(flow);
+      const SectionAirloads expected =
+          section_airloads(kin, disk.coefficients(i, kin.alpha_rad, kin.mach));
+      EXPECT_NEAR(p.airloads.forces.thrust_N_per_m, expected.forces.thrust_N_per_m,
+                  1e-6 * std::fabs(expected.forces.thrust_N_per_m));
+    }
+  }
+}
+
+// The corrected load must be a continuous, monotone function of the sampled inflow. (With F taken
+// from the section's own inflow angle, 1/F grew with the downwash and the relation had several
+// roots near the tip: the coupled run's c_CFD jumped between them from cycle to cycle.)
+TEST(ActuatorDiskBladeElement, InflowTreatmentIsContinuousAndMonotoneInTheSampledInflow) {
+  const RotorDiskState s = hover_state();
+  const AtmosphereState atm = atmosphere_from_density_and_speed_of_sound(1.2, 340.0);
+  const BladeElementDisk disk(s, atm, DiskTipTreatment{DiskTipModel::edge_corrected});
+  for (const std::size_t i : {std::size_t{4}, std::size_t{5}, std::size_t{6}}) {
+    double previous = std::numeric_limits<double>::infinity();
+    // Sampled U_P from an upwash of 2 m/s to a downwash of 10 m/s (U_T is 70-100 m/s here, so
+    // alpha stays below the 10 deg where the test airfoil stalls and its lift falls again).
+    for (int n = 0; n <= 240; ++n) {
+      const double w = -2.0 + 12.0 * n / 240.0;
+      const double p = disk.evaluate(i, 0, Eigen::Vector3d(0.0, 0.0, -w)).thrust_Pa;
+      EXPECT_LE(p, previous + 1e-9) << "station " << i << " downwash " << w;
+      // A step of 0.05 m/s changes alpha by < 0.1 deg: the load may change by a few per cent of
+      // its value, never jump.
+      if (std::isfinite(previous)) {
+        EXPECT_LT(previous - p, 0.05 * std::fabs(previous) + 1.0) << "station " << i;
+      }
+      previous = p;
+    }
+  }
+  // The tip itself (F = 0) carries no load whatever the sampled inflow.
+  const DiskGrid& g = s.grid;
+  EXPECT_NEAR(disk.evaluate(g.n_r() - 1, 0, Eigen::Vector3d(0.0, 0.0, 2.0)).thrust_Pa, 0.0,
+              1e-2 * disk.evaluate(3, 0, Eigen::Vector3d(0.0, 0.0, 2.0)).thrust_Pa);
 }
 
 TEST(ActuatorDiskBladeElement, MissingAirfoilIsAnInputError) {
