@@ -123,7 +123,10 @@ double area_mean_inflow_ratio(const Flow& flow, const airloads::RotorGeometry& g
 // BladeElementDisk the CFD uses. Returns CT.
 inline double bemt_thrust_coefficient(const airloads::RotorDiskState& st,
                                       const airloads::AtmosphereState& atm) {
-  const airloads::BladeElementDisk be(st, atm);
+  // The rotor's tip loss as a lift factor: annulus momentum with the same loss the comprehensive
+  // model applies (the inflow treatments of docs/tip-treatment.md are the CFD's, not BEMT's).
+  const airloads::BladeElementDisk be(
+      st, atm, airloads::DiskTipTreatment{airloads::DiskTipModel::lift_factor});
   const airloads::DiskGrid& grid = st.grid;
   const double tip = st.tip_speed_m_s();
   const double rho = atm.density_kg_m3;

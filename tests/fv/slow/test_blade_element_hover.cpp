@@ -74,6 +74,9 @@ TEST(FvBladeElementHover, CaradonnaTung8DegAgainstBemt) {
   s.steady_tolerance = 2e-3;
   s.disk_steady_tolerance = 2e-3;
   s.max_iterations = 400;
+  // The CFD's inflow for its own loads against BEMT with the same tanh loss on the lift: both
+  // with the lift-factor treatment (the edge correction is measured in docs/tip-treatment.md).
+  s.tip_treatment.model = airloads::DiskTipModel::lift_factor;
   ActuatorDiskFlow flow(s, c, {g}, {T_estimate});
   const DiskFlowRun run = flow.run({st}, DiskLoadMode::blade_element);
   RecordProperty("message", run.message);

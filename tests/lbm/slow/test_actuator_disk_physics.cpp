@@ -202,6 +202,9 @@ TEST(ActuatorDiskPhysics, BladeElementCaradonnaTungHover8Deg) {
   // below BEMT (kernel 0.75 cells); 1e-3 waits for the wake.
   s.steady_tolerance = 1e-3;
   s.max_steps = 5000;
+  // The CFD's inflow for its own loads against BEMT with the same tanh loss on the lift: both
+  // with the lift-factor treatment (the edge correction is measured in docs/tip-treatment.md).
+  s.tip_treatment.model = airloads::DiskTipModel::lift_factor;
   ActuatorDiskFlow flow(s, c, {g}, {T_estimate});
   const DiskFlowRun run = flow.run({st}, DiskLoadMode::blade_element);
   print_run("caradonna-tung", run, flow);
