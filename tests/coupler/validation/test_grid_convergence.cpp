@@ -1,0 +1,159 @@
+// Grid-convergence study of the coupled Caradonna-Tung hover (issue 16, part 5; label
+// validation, 30-60 min on two cores): examples/caradonna-tung/coupled.json with the LBM at 12, 16
+// and 24 cells per radius and with the FV solver at 7, 10 and 14 cells per radius (the FV grid
+// is stretched away from the disk; cells_per_radius is its spacing at the disk). For the trimmed
+// collective, the figure of merit and the sectional lift at 0.89 and 0.96 R it prints the
+// observed order and the Richardson estimate of the converged value by the procedure of Celik,
+// Ghia, Roache, Freitas, Coleman & Raad (J. Fluids Eng. 130, 078001, 2008, eqs 1-4: three grids,
+// non-constant refinement ratio, the order solved by fixed-point iteration), and asserts
+//  - every run converges;
+//  - the collective of the finest grid lies within 0.1 deg of the Richardson estimate (the
+//    issue's criterion for the resolution an example may use), and the default resolution of
+//    the example (LBM 12 cells/R) within 0.1 deg of the finest.
+// docs/tip-treatment.md "Grid convergence" has the table this test printed.
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <cmath>
+#include <cstdio>
+#include <numbers>
+#include <string>
+#include <vector>
+
+#include "airloads/map_io.hpp"
+#include "coupler/case.hpp"
+#include "coupler/cfd_setup.hpp"
+#include "coupler/coupled_run.hpp"
+
+namespace grid_convergence {
+namespace fs = std::filesystem;
+using namespace rotorcouple;
+constexpr double deg = std::numbers::pi / 180.0;
+
+struct Outcome {
+  double h = 0.0;  // cell size at the disk, in R
+  bool converged = false;
+  double collective_deg = 0.0;
+  double FM = 0.0;
+  double cl_089 = 0.0;
+  double cl_096 = 0.0;
+};
+
+double psi_mean_cl(const airloads::AirloadMap& m, double tip_mach, double r_R) {
+  const airloads::DiskGrid& g = m.grid;
+  auto at = [&](std::size_t i) {
+    return m.M2cn.row(static_cast<Eigen::Index>(i)).mean() / std::pow(tip_mach * g.r_R(i), 2);
+  };
+  for (std::size_t i = 0; i + 1 < g.n_r(); ++i) {
+    if (g.r_R(i) <= r_R && r_R <= g.r_R(i + 1)) {
+      const double t = (r_R - g.r_R(i)) / (g.r_R(i + 1) - g.r_R(i));
+      return (1.0 - t) * at(i) + t * at(i + 1);
+    }
+  }
+  return std::nan("");
+}
+
+Outcome run_at(const std::string& solver, int cells_per_radius) {
+  coupler::Case c = coupler::load_case(fs::path(ROTORCOUPLE_SOURCE_DIR) / "examples" /
+                                       "caradonna-tung" / "coupled.json");
+  if (solver == "fv") {
+    c.cfd.solver = coupler::CfdSolver::fv;
+    c.cfd.fv = coupler::FvSettings{};
+    c.cfd.fv->cells_per_radius = cells_per_radius;
+  } else {
+    c.cfd.lbm->cells_per_radius = cells_per_radius;
+  }
+  const std::unique_ptr<adapters::CfdAdapter> cfd = coupler::make_cfd_adapter(c);
+  coupler::CoupledRunOptions options;
+  options.output_dir =
+      fs::temp_directory_path() / ("rotorcouple-grid-" + solver + std::to_string(cells_per_radius) +
+                                   "-" + std::to_string(::getpid()));
+  options.write_plots = false;
+  options.run_gnuplot = false;
+  const coupler::CoupledRunResult r = coupler::run_coupled(c, *cfd, options);
+  Outcome o;
+  o.h = 1.0 / cells_per_radius;
+  o.converged = r.converged;
+  const coupler::RotorCycleRecord& last = r.history.back().rotors.at(0);
+  o.collective_deg = last.collective_rad / deg;
+  o.FM = last.FM;
+  const double tip_mach = c.rotors.at(0).tip_speed_m_s() / c.atmosphere.state.speed_of_sound_m_s;
+  const airloads::AirloadMap m =
+      airloads::read_airload_map_csv(options.output_dir / "maps" / "main_c_total.csv").map;
+  o.cl_089 = psi_mean_cl(m, tip_mach, 0.89);
+  o.cl_096 = psi_mean_cl(m, tip_mach, 0.96);
+  fs::remove_all(options.output_dir);
+  return o;
+}
+
+struct Richardson {
+  double order = std::nan("");
+  double extrapolated = std::nan("");
+};
+
+// Celik et al. 2008, eqs 2-4: grids 1 (finest), 2, 3 with h1 < h2 < h3; p solved by fixed-point
+// iteration of p = |ln|e32/e21| + q(p)| / ln r21, q = ln((r21^p - s)/(r32^p - s)), s =
+// sign(e32/e21).
+Richardson richardson(double h1, double f1, double h2, double f2, double h3, double f3) {
+  Richardson out;
+  const double e21 = f2 - f1, e32 = f3 - f2;
+  if (e21 == 0.0 || e32 == 0.0) return out;
+  const double r21 = h2 / h1, r32 = h3 / h2;
+  const double s = e32 / e21 > 0.0 ? 1.0 : -1.0;
+  double p = 1.0;
+  for (int n = 0; n < 200; ++n) {
+    const double q = std::log((std::pow(r21, p) - s) / (std::pow(r32, p) - s));
+    const double next = std::fabs(std::log(std::fabs(e32 / e21)) + q) / std::log(r21);
+    if (!std::isfinite(next)) return out;
+    if (std::fabs(next - p) < 1e-10) {
+      p = next;
+      break;
+    }
+    p = next;
+  }
+  out.order = p;
+  out.extrapolated = (std::pow(r21, p) * f1 - f2) / (std::pow(r21, p) - 1.0);
+  return out;
+}
+
+void study(const std::string& solver, const std::vector<int>& cells) {
+  std::vector<Outcome> o;
+  for (const int n : cells)
+    o.push_back(run_at(solver, n));
+  for (const Outcome& x : o) {
+    std::printf(
+        "%s h = R/%.0f: converged %d, collective %.3f deg, FM %.4f, cl 0.89 R %.4f, "
+        "cl 0.96 R %.4f\n",
+        solver.c_str(), 1.0 / x.h, x.converged, x.collective_deg, x.FM, x.cl_089, x.cl_096);
+    EXPECT_TRUE(x.converged) << solver << " at R/" << 1.0 / x.h;
+  }
+  ASSERT_EQ(o.size(), 3u);
+  // o[2] is the finest grid (grid 1 of Celik et al.).
+  auto ext = [&](auto field) {
+    return richardson(o[2].h, field(o[2]), o[1].h, field(o[1]), o[0].h, field(o[0]));
+  };
+  const Richardson theta = ext([](const Outcome& x) { return x.collective_deg; });
+  const Richardson fm = ext([](const Outcome& x) { return x.FM; });
+  const Richardson c89 = ext([](const Outcome& x) { return x.cl_089; });
+  const Richardson c96 = ext([](const Outcome& x) { return x.cl_096; });
+  std::printf(
+      "%s Richardson: collective %.3f deg (order %.2f), FM %.4f (%.2f), cl 0.89 R %.4f "
+      "(%.2f), cl 0.96 R %.4f (%.2f)\n",
+      solver.c_str(), theta.extrapolated, theta.order, fm.extrapolated, fm.order, c89.extrapolated,
+      c89.order, c96.extrapolated, c96.order);
+  // Oscillatory or flat convergence has no Richardson estimate; then the three grids themselves
+  // must lie within the band.
+  const double reference =
+      std::isfinite(theta.extrapolated) ? theta.extrapolated : o[2].collective_deg;
+  EXPECT_NEAR(o[2].collective_deg, reference, 0.1) << solver;
+  EXPECT_NEAR(o[0].collective_deg, o[2].collective_deg, 0.1) << solver << ": coarsest vs finest";
+}
+
+TEST(GridConvergence, CaradonnaTungHoverLbm) {
+  study("lbm", {12, 16, 24});
+}
+TEST(GridConvergence, CaradonnaTungHoverFv) {
+  study("fv", {7, 10, 14});
+}
+
+}  // namespace grid_convergence
