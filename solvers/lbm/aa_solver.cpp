@@ -337,6 +337,23 @@ class SolverImpl final : public Solver {
     }
   }
 
+  void read_post_collision(std::span<const PopulationRef> refs,
+                           std::span<double> values) const override {
+    // The last step had the parity opposite to the one the next step will have.
+    const int last = static_cast<int>((step_ + 1) & 1);
+    const Real* const f = store_.data();
+    for (std::size_t n = 0; n < refs.size(); ++n)
+      values[n] = static_cast<double>(f[post(last, refs[n].storage_index, refs[n].direction)]);
+  }
+
+  void write_incoming(std::span<const PopulationRef> refs,
+                      std::span<const double> values) override {
+    const int next = static_cast<int>(step_ & 1);
+    Real* const f = store_.data();
+    for (std::size_t n = 0; n < refs.size(); ++n)
+      f[incoming(next, refs[n].storage_index, refs[n].direction)] = static_cast<Real>(values[n]);
+  }
+
  protected:
   void advance_one() override {
     const int parity = static_cast<int>(step_ & 1);

@@ -157,6 +157,22 @@ class Solver {
   virtual std::vector<double> export_populations() const = 0;
   virtual void import_populations(std::span<const double> populations) = 0;
 
+  // Single populations at the interface between refinement levels (refinement.hpp), addressed
+  // by storage index (grid().index(cell), halo cells allowed) and direction:
+  // read_post_collision gives the post-collision population k of each cell from the last step
+  // (the value that streamed from the cell toward cell + c_k, also where that neighbour is
+  // outside the box or solid); write_incoming replaces the incoming population k of each cell
+  // for the next step. Both are in the storage layout of the current step parity (AA pattern),
+  // so they must be called between steps; values are shifted populations f_k - w_k.
+  struct PopulationRef {
+    std::int64_t storage_index = 0;
+    int direction = 0;
+  };
+  virtual void read_post_collision(std::span<const PopulationRef> refs,
+                                   std::span<double> values) const = 0;
+  virtual void write_incoming(std::span<const PopulationRef> refs,
+                              std::span<const double> values) = 0;
+
  protected:
   explicit Solver(const SolverConfig& config);
   virtual void advance_one() = 0;       // one full time step (all passes)
