@@ -930,6 +930,20 @@ LbmSettings read_lbm(JsonObjectReader in) {
   s.threads = static_cast<int>(in.optional_integer("threads", 0, IntegerRange::closed(0, 1024),
                                                    "OpenMP threads; 0: the OpenMP default"));
   s.bodies = read_bodies(in, WallKey::read);
+  if (auto r = in.optional_object("refinement",
+                                  "grid refinement around the rotors; absent: uniform lattice")) {
+    s.refinement_levels = static_cast<int>(
+        r->optional_integer("levels", 1, IntegerRange::closed(0, 3),
+                            "refinement levels around the rotors, each halving the cell size"));
+    s.refinement_region_R = vector3(r->optional_numbers(
+        "region_R", {2.5, 2.5, 1.5}, ArrayLength::exactly(3), Range::greater_than(0.0), "R",
+        "edges of the finest region around the hubs (x, y, z); it must hold each disk"));
+    r->finish();
+    if (s.refinement_levels > 0 && !s.bodies.empty())
+      in.fail("refinement",
+              "no refinement in a case with bodies (solid bodies with grid refinement are not "
+              "supported yet)");
+  }
   in.finish();
   return s;
 }

@@ -301,6 +301,10 @@ struct LbmSettings {
   int load_update_interval_steps = 10;  // blade-element loads recomputed every ...
   double load_relaxation = 0.3;         // ... with this under-relaxation factor
   int threads = 0;                      // OpenMP threads; 0: the OpenMP default
+  // /cfd/lbm/refinement (lbm::DiskFlowRefinement): nested levels around the rotors, each
+  // halving the cell size; 0: uniform lattice. The finest region spans region_R x R.
+  int refinement_levels = 0;
+  Eigen::Vector3d refinement_region_R{2.5, 2.5, 1.5};
 };
 
 struct FvSettings {

@@ -168,6 +168,10 @@ adapters::LbmAdapterSettings lbm_adapter_settings(const Case& c, lbm::DiskLoadMo
   }
   f.bodies_file = c.file.string();
   f.bodies_location = "/cfd/lbm/bodies";
+  f.refinement.levels = s.refinement_levels;
+  f.refinement.region_R = s.refinement_region_R;
+  f.refinement.file = c.file.string();
+  f.refinement.location = "/cfd/lbm/refinement";
   return out;
 }
 

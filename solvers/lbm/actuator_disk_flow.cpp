@@ -79,6 +79,69 @@ void validate(const DiskFlowSettings& s) {
   if (s.threads < 0) bad_setting("threads", std::to_string(s.threads), ">= 0 (0: default)");
   if (s.progress_interval_steps < 1)
     bad_setting("progress_interval_steps", std::to_string(s.progress_interval_steps), ">= 1");
+  if (s.refinement.levels < 0 || s.refinement.levels > 3)
+    bad_setting("refinement.levels", std::to_string(s.refinement.levels),
+                "0 (uniform lattice) to 3 refinement levels");
+  if (s.refinement.levels > 0 && !s.bodies.empty())
+    bad_setting(
+        "refinement.levels", std::to_string(s.refinement.levels),
+        "0 when solid bodies are given (bodies with grid refinement are not supported yet)");
+  for (int a = 0; a < 3; ++a) {
+    if (s.refinement.levels > 0 &&
+        (!(s.refinement.region_R(a) > 0.0) || !std::isfinite(s.refinement.region_R(a))))
+      bad_setting(std::string("refinement.region_R.") + "xyz"[a],
+                  round_trip_text(s.refinement.region_R(a)),
+                  "an edge > 0 (whether the region holds the disk is checked when the disk is "
+                  "spread)");
+  }
+}
+
+std::string region_text(const Eigen::Vector3d& region_R) {
+  return "[" + round_trip_text(region_R.x()) + ", " + round_trip_text(region_R.y()) + ", " +
+         round_trip_text(region_R.z()) + "] R";
+}
+
+// Boxes of the refined levels (DiskFlowRefinement): the finest region spans the hubs' bounding
+// box [hub_lo, hub_hi] grown by region_R R / 2, the one of level l < L is that grown by
+// 4 cells of level l; boxes[l - 1] lists the level-(l - 1) cells whose centres lie in the region
+// of level l. Each must keep two cells from the faces of its level (RefinedLattice).
+std::vector<CellBox> refinement_boxes(const DiskFlowRefinement& r, const Eigen::Vector3d& hub_lo_m,
+                                      const Eigen::Vector3d& hub_hi_m, double R,
+                                      const Eigen::Vector3d& origin_m, double dx, GridSize size) {
+  std::vector<CellBox> boxes;
+  const Eigen::Vector3d a0 = (hub_lo_m - 0.5 * R * r.region_R - origin_m) / dx;
+  const Eigen::Vector3d b0 = (hub_hi_m + 0.5 * R * r.region_R - origin_m) / dx;
+  for (int l = 1; l <= r.levels; ++l) {
+    double grow = 0.0;  // level-0 cells
+    for (int m = l; m < r.levels; ++m)
+      grow += 4.0 * std::pow(0.5, m);
+    // The region in coordinates of level l - 1 (RefinedLattice::level_coordinates).
+    Eigen::Vector3d a = a0 - Eigen::Vector3d::Constant(grow);
+    Eigen::Vector3d b = b0 + Eigen::Vector3d::Constant(grow);
+    for (const CellBox& box : boxes) {
+      for (int k = 0; k < 3; ++k) {
+        a(k) = 2.0 * (a(k) - box.lo[static_cast<std::size_t>(k)]) + 0.5;
+        b(k) = 2.0 * (b(k) - box.lo[static_cast<std::size_t>(k)]) + 0.5;
+      }
+    }
+    CellBox box;
+    for (int k = 0; k < 3; ++k) {
+      const auto uk = static_cast<std::size_t>(k);
+      box.lo[uk] = static_cast<int>(std::ceil(a(k)));
+      box.hi[uk] = static_cast<int>(std::floor(b(k))) + 1;
+      if (box.lo[uk] < 2 || box.hi[uk] > size[k] - 2)
+        throw LbmInputError(r.file, r.key("region_R"), region_text(r.region_R),
+                            std::string("a refined region whose level ") + std::to_string(l) +
+                                " stays 2 cells inside the box of level " + std::to_string(l - 1) +
+                                " along " + "xyz"[k] + " (it spans cells " +
+                                std::to_string(box.lo[uk]) + " to " + std::to_string(box.hi[uk]) +
+                                " of " + std::to_string(size[k]) +
+                                "): enlarge domain_R or shrink region_R");
+    }
+    boxes.push_back(box);
+    size = {2 * (box.hi[0] - box.lo[0]), 2 * (box.hi[1] - box.lo[1]), 2 * (box.hi[2] - box.lo[2])};
+  }
+  return boxes;
 }
 
 double largest_radius(const std::vector<airloads::RotorGeometry>& rotors) {
@@ -135,11 +198,24 @@ Vec3 to_vec3(const Eigen::Vector3d& v) {
   return {v.x(), v.y(), v.z()};
 }
 
+// The disk's spreading on cells of size dx_l: a Gaussian of kernel_width_cells across the disk
+// and a one-cell radial ramp at root and tip (airloads/actuator_disk.hpp).
+airloads::DiskSpreading disk_spreading(const DiskFlowSettings& s,
+                                       const airloads::RotorDiskState& st, double dx_l) {
+  airloads::DiskSpreading spreading;
+  spreading.width_m = s.kernel_width_cells * dx_l;
+  spreading.ramp_m = dx_l;
+  spreading.root_m = st.grid.root_r_R() * st.geometry.radius_m;
+  spreading.tip_m = st.grid.tip_r_R() * st.geometry.radius_m;
+  return spreading;
+}
+
 }  // namespace
 
 // One rotor's forced cells: everything that does not change between load updates.
 struct ActuatorDiskFlow::RotorCells {
   airloads::DiskGrid grid;  // the exchange grid the stencils refer to
+  int level = 0;            // refinement level of the cells
   std::vector<CellIndex> cells;
   std::vector<airloads::BilinearStencil> stencils;
   std::vector<double> volume_weight_m2;     // g(n) x edge factor x Delta x^3 [m^2]
@@ -231,16 +307,19 @@ ActuatorDiskFlow::ActuatorDiskFlow(const DiskFlowSettings& settings,
       config.sponges.push_back(layer);
     }
   }
-  solver_ = Solver::create(config);
+  RefinedConfig refined;
+  refined.coarse = config;
+  refined.boxes = refinement_boxes(settings.refinement, lo, hi, R, origin_m_, dx, size);
+  lattice_ = std::make_unique<RefinedLattice>(refined);
   add_bodies();
-  solver_->initialize_uniform(1.0, inflow);
+  lattice_->initialize([&](const Vec3&) { return FlowSample{1.0, inflow}; });
   rotor_cells_.resize(rotors.size());
   last_loads_.resize(rotors.size());
 }
 
 void ActuatorDiskFlow::add_bodies() {
   const std::string& location = settings_.bodies_location;
-  const GridSize size = solver_->grid().size();
+  const GridSize size = grid_size();
   for (std::size_t n = 0; n < settings_.bodies.size(); ++n) {
     const DiskFlowBody& body = settings_.bodies[n];
     const std::string index = std::to_string(n);
@@ -252,8 +331,8 @@ void ActuatorDiskFlow::add_bodies() {
                           "an ellipsoid with semi-axes > 0");
     }
     const int id =
-        solver_->add_solid(rescaled(body.shape_m, to_vec3(origin_m_), units_.dx_m()), body.wall);
-    if (solver_->object_cells(id) == 0) {
+        lattice_->add_solid(rescaled(body.shape_m, to_vec3(origin_m_), units_.dx_m()), body.wall);
+    if (solver().object_cells(id) == 0) {
       throw LbmInputError(
           settings_.bodies_file, where, describe(body.shape_m, "m"),
           "a body that contains at least one lattice cell centre of its own (cells "
@@ -268,6 +347,54 @@ void ActuatorDiskFlow::add_bodies() {
 }
 
 ActuatorDiskFlow::~ActuatorDiskFlow() = default;
+
+std::array<CellIndex, 2> ActuatorDiskFlow::disk_cell_range(const airloads::HubFrame& frame,
+                                                           const airloads::RotorDiskState& st,
+                                                           int level) const {
+  const double dx_l = units_.dx_m() / (1 << level);
+  const airloads::DiskSpreading spreading = disk_spreading(settings_, st, dx_l);
+  // Bounding box of the spread annulus: along axis a a circle of radius r with normal n reaches
+  // r sqrt(1 - n_a^2), the layer across it normal |n_a|; one cell more for the rounding.
+  const Eigen::Vector3d n = frame.thrust_axis();
+  const Vec3 c = lattice_->level_coordinates(level, to_vec3(lattice_coordinates(frame.origin_m)));
+  std::array<CellIndex, 2> range{};
+  for (std::size_t a = 0; a < 3; ++a) {
+    const double na = n(static_cast<Eigen::Index>(a));
+    const double reach = (spreading.radial_extent_m() * std::sqrt(std::max(0.0, 1.0 - na * na)) +
+                          spreading.normal_extent_m() * std::abs(na) + dx_l) /
+                         dx_l;
+    range[0][a] = static_cast<int>(std::floor(c[a] - reach));
+    range[1][a] = static_cast<int>(std::ceil(c[a] + reach));
+  }
+  return range;
+}
+
+int ActuatorDiskFlow::disk_level(const airloads::HubFrame& frame,
+                                 const airloads::RotorDiskState& st,
+                                 const std::string& where) const {
+  const int finest = lattice_->levels() - 1;
+  for (int l = finest; l >= 0; --l) {
+    const auto [lo, hi] = disk_cell_range(frame, st, l);
+    const GridSize n = lattice_->level(l).grid().size();
+    bool inside = true, touches_finer = l < finest;
+    for (std::size_t a = 0; a < 3; ++a) {
+      inside = inside && lo[a] >= 0 && hi[a] < n[static_cast<int>(a)];
+      if (l < finest) {
+        const CellBox& box = lattice_->config().boxes[static_cast<std::size_t>(l)];
+        touches_finer = touches_finer && hi[a] >= box.lo[a] && lo[a] < box.hi[a];
+      }
+    }
+    if (!inside && l > 0) continue;
+    if (touches_finer) {
+      throw LbmInputError(settings_.refinement.file, settings_.refinement.key("region_R"),
+                          region_text(settings_.refinement.region_R),
+                          "a refined region that holds the whole disk of " + where +
+                              " and its spreading, or none of it");
+    }
+    return l;
+  }
+  return 0;
+}
 
 std::string to_string(InitialFlow initial) {
   return initial == InitialFlow::rest ? "rest" : "slipstream";
@@ -287,7 +414,7 @@ void ActuatorDiskFlow::initialize_slipstream(const std::vector<airloads::RotorDi
   std::vector<airloads::HubFrame> frames;
   for (const auto& st : rotors)
     frames.push_back(st.hub_frame());
-  solver_->initialize([&](const CellIndex& c) {
+  lattice_->initialize([&](const Vec3& c) {
     const Eigen::Vector3d x = origin_m_ + dx * Eigen::Vector3d(c[0], c[1], c[2]);
     Eigen::Vector3d u = Eigen::Vector3d::Zero();
     for (std::size_t n = 0; n < rotors.size(); ++n) {
@@ -309,14 +436,14 @@ Eigen::Vector3d ActuatorDiskFlow::lattice_coordinates(const Eigen::Vector3d& poi
 }
 
 Eigen::Vector3d ActuatorDiskFlow::velocity_m_s(const Eigen::Vector3d& point_m) const {
-  const FlowSample s = solver_->sample(to_vec3(lattice_coordinates(point_m)));
+  const FlowSample s = lattice_->sample(to_vec3(lattice_coordinates(point_m)));
   const double scale = units_.dx_m() / units_.dt_s();
   return Eigen::Vector3d(s.velocity[0], s.velocity[1], s.velocity[2]) * scale;
 }
 
 std::string ActuatorDiskFlow::describe_boundaries() const {
   std::ostringstream s;
-  const SolverConfig& c = solver_->config();
+  const SolverConfig& c = solver().config();
   for (int f = 0; f < kFaces; ++f) {
     s << to_string(static_cast<Face>(f)) << ": "
       << to_string(c.faces[static_cast<std::size_t>(f)].type);
@@ -330,23 +457,34 @@ std::string ActuatorDiskFlow::describe_boundaries() const {
   for (std::size_t b = 0; b < body_ids_.size(); ++b) {
     const DiskFlowBody& body = settings_.bodies[b];
     s << "body " << b << ": " << describe(body.shape_m, "m") << ", "
-      << solver_->object_cells(body_ids_[b]) << " solid cells, "
+      << solver().object_cells(body_ids_[b]) << " solid cells, "
       << (body.wall == SolidWall::InterpolatedBounceBack ? "interpolated" : "half-way")
       << " bounce-back\n";
+  }
+  for (int l = 1; l < lattice_->levels(); ++l) {
+    const SolverConfig& lc = lattice_->level(l).config();
+    const Vec3 lo = lattice_->coarse_coordinates(l, {0, 0, 0});
+    const Eigen::Vector3d lo_m = origin_m_ + units_.dx_m() * Eigen::Vector3d(lo[0], lo[1], lo[2]);
+    s << "refinement level " << l << ": " << lc.size.nx << " x " << lc.size.ny << " x "
+      << lc.size.nz << " cells of " << units_.dx_m() / (1 << l) << " m from " << lo_m.x() << ", "
+      << lo_m.y() << ", " << lo_m.z() << " m (cell centre), tau " << lc.relaxation_time << '\n';
   }
   return s.str();
 }
 
 std::size_t ActuatorDiskFlow::forced_cells() const {
-  return solver_->forces().size();
+  std::size_t n = 0;
+  for (int l = 0; l < lattice_->levels(); ++l)
+    n += lattice_->level(l).forces().size();
+  return n;
 }
 
 void ActuatorDiskFlow::save_restart(const std::filesystem::path& path) const {
-  solver_->save_restart(path);
+  lattice_->save_restart(path);
 }
 
 void ActuatorDiskFlow::load_restart(const std::filesystem::path& path) {
-  solver_->load_restart(path);
+  lattice_->load_restart(path);
 }
 
 void ActuatorDiskFlow::set_disk_loads(std::vector<airloads::DiskLoad> loads) {
@@ -357,12 +495,25 @@ void ActuatorDiskFlow::set_disk_loads(std::vector<airloads::DiskLoad> loads) {
 }
 
 void ActuatorDiskFlow::write_vti(const std::filesystem::path& path) const {
-  VtkOptions o;
-  o.spacing = units_.dx_m();
-  o.origin = to_vec3(origin_m_);
-  o.velocity_scale = units_.dx_m() / units_.dt_s();
-  o.pressure_scale = units_.pressure_scale_Pa();
-  lbm::write_vti(path, solver_->snapshot(), o);
+  // Acoustic scaling: Delta x / Delta t and the pressure scale are the same on every level.
+  for (int l = 0; l < lattice_->levels(); ++l) {
+    VtkOptions o;
+    o.spacing = units_.dx_m() / (1 << l);
+    const Vec3 lo = lattice_->coarse_coordinates(l, {0, 0, 0});
+    o.origin = to_vec3(origin_m_ + units_.dx_m() * Eigen::Vector3d(lo[0], lo[1], lo[2]));
+    o.velocity_scale = units_.dx_m() / units_.dt_s();
+    o.pressure_scale = units_.pressure_scale_Pa();
+    lbm::write_vti(level_vti_path(path, l), lattice_->snapshot(l), o);
+  }
+}
+
+std::filesystem::path ActuatorDiskFlow::level_vti_path(const std::filesystem::path& path,
+                                                       int level) {
+  if (level == 0) return path;
+  std::filesystem::path p = path;
+  p.replace_extension();
+  p += ".level" + std::to_string(level) + path.extension().string();
+  return p;
 }
 
 namespace {
@@ -408,27 +559,23 @@ DiskFlowRun ActuatorDiskFlow::run(const std::vector<airloads::RotorDiskState>& r
     if (!rc.grid.approx_equal(st.grid) || rc.cells.empty()) {
       // Spread over the loaded annulus of the exchange grid.
       const airloads::HubFrame frame = st.hub_frame();
-      airloads::DiskSpreading spreading;
-      spreading.width_m = settings_.kernel_width_cells * dx;
-      spreading.ramp_m = dx;
-      spreading.root_m = st.grid.root_r_R() * st.geometry.radius_m;
-      spreading.tip_m = st.grid.tip_r_R() * st.geometry.radius_m;
+      // On the finest level whose box holds the whole disk (and its spreading).
+      const int level = disk_level(frame, st, where);
+      const double dx_l = dx / (1 << level);
+      const airloads::DiskSpreading spreading = disk_spreading(settings_, st, dx_l);
       rc = RotorCells{};
       rc.grid = st.grid;
+      rc.level = level;
       rc.thrust_axis = frame.thrust_axis();
-      const double reach = spreading.radial_extent_m() + spreading.normal_extent_m() + dx;
-      const Eigen::Vector3d c = lattice_coordinates(frame.origin_m);
-      const GridSize size = solver_->grid().size();
-      std::array<int, 3> lo{}, hi{};
-      for (int a = 0; a < 3; ++a) {
-        lo[static_cast<std::size_t>(a)] = static_cast<int>(std::floor(c(a) - reach / dx));
-        hi[static_cast<std::size_t>(a)] = static_cast<int>(std::ceil(c(a) + reach / dx));
-      }
-      const double volume = dx * dx * dx;
+      const Solver& cells = lattice_->level(level);
+      const GridSize size = cells.grid().size();
+      const auto [lo, hi] = disk_cell_range(frame, st, level);
+      const double volume = dx_l * dx_l * dx_l;
       for (int k = lo[2]; k <= hi[2]; ++k) {
         for (int j = lo[1]; j <= hi[1]; ++j) {
           for (int i = lo[0]; i <= hi[0]; ++i) {
-            const Eigen::Vector3d x = origin_m_ + dx * Eigen::Vector3d(i, j, k);
+            const Vec3 p0 = lattice_->coarse_coordinates(level, {i, j, k});
+            const Eigen::Vector3d x = origin_m_ + dx * Eigen::Vector3d(p0[0], p0[1], p0[2]);
             const airloads::HubFrame::DiskCoordinates d = frame.disk_coordinates(x);
             const double w = spreading.weight(d);
             if (w <= 0.0) continue;
@@ -439,7 +586,7 @@ DiskFlowRun ActuatorDiskFlow::run(const std::vector<airloads::RotorDiskState>& r
             }
             // A body's cell takes no force (a solid has no momentum to receive); the others
             // are renormalised below.
-            if (!solver_->is_fluid({i, j, k})) continue;
+            if (!cells.is_fluid({i, j, k})) continue;
             rc.cells.push_back({i, j, k});
             rc.stencils.push_back(
                 airloads::bilinear_stencil(st.grid, d.r_m / st.geometry.radius_m, d.psi_rad));
@@ -487,7 +634,7 @@ DiskFlowRun ActuatorDiskFlow::run(const std::vector<airloads::RotorDiskState>& r
     const double tip_speed = r.state->tip_speed_m_s();
     const std::size_t nr = r.state->grid.n_r();
     for (std::size_t p = 0; p < rc.sample_points.size(); ++p) {
-      const FlowSample s = solver_->sample(rc.sample_points[p]);
+      const FlowSample s = lattice_->sample(rc.sample_points[p]);
       r.air[p] = Eigen::Vector3d(s.velocity[0], s.velocity[1], s.velocity[2]) * velocity_scale;
       r.inflow.inflow_ratio(static_cast<Eigen::Index>(p % nr), static_cast<Eigen::Index>(p / nr)) =
           -r.air[p].dot(frame.thrust_axis()) / tip_speed;
@@ -525,7 +672,7 @@ DiskFlowRun ActuatorDiskFlow::run(const std::vector<airloads::RotorDiskState>& r
         r.applied = airloads::disk_load_from_airloads(st.total_airloads, st, atm);
       } else {
         loads_known = false;
-        if (solver_->time_step() == 0) {
+        if (lattice_->time_step() == 0) {
           // Fresh field, no loads known: blade elements in the comprehensive model's inflow
           // (lambda map, + down) instead of the still air of the initial field.
           const Eigen::Vector3d e_z = st.hub_frame().thrust_axis();
@@ -545,7 +692,7 @@ DiskFlowRun ActuatorDiskFlow::run(const std::vector<airloads::RotorDiskState>& r
 
   // A fresh field in hover starts from the rotors' slipstreams, with the loads at full strength.
   bool slipstream_start = false;
-  if (solver_->time_step() == 0 && settings_.initial_flow == InitialFlow::slipstream &&
+  if (lattice_->time_step() == 0 && settings_.initial_flow == InitialFlow::slipstream &&
       loads_known) {
     std::vector<double> v_h(rotors.size(), 0.0);
     for (std::size_t n = 0; n < rotors.size(); ++n) {
@@ -559,7 +706,7 @@ DiskFlowRun ActuatorDiskFlow::run(const std::vector<airloads::RotorDiskState>& r
     }
   }
 
-  const bool fresh = solver_->time_step() == 0 && !slipstream_start;
+  const bool fresh = lattice_->time_step() == 0 && !slipstream_start;
   const std::int64_t window_steps =
       settings_.steady_window_steps > 0
           ? settings_.steady_window_steps
@@ -587,18 +734,22 @@ DiskFlowRun ActuatorDiskFlow::run(const std::vector<airloads::RotorDiskState>& r
   auto sample_body_forces = [&] {
     Eigen::VectorXd f(3 * static_cast<Eigen::Index>(body_ids_.size()));
     for (std::size_t b = 0; b < body_ids_.size(); ++b) {
-      const Vec3 m = solver_->object_force(body_ids_[b]);
+      const Vec3 m = solver().object_force(body_ids_[b]);
       for (int a = 0; a < 3; ++a)
         f(static_cast<Eigen::Index>(3 * b) + a) = m[static_cast<std::size_t>(a)];
     }
     body_forces.push(f);
   };
 
-  std::vector<CellForce> forces;
+  // Per level: a force F [N] on a cell of level l is 4^l times the level-0 lattice value of F
+  // (F dt_l^2 / (rho dx_l^4), dt_l = dt / 2^l, dx_l = dx / 2^l).
+  std::vector<std::vector<CellForce>> forces(static_cast<std::size_t>(lattice_->levels()));
   auto apply_loads = [&](double ramp) {
-    forces.clear();
+    for (auto& f : forces)
+      f.clear();
     for (std::size_t n = 0; n < rotors.size(); ++n) {
       const RotorCells& rc = rotor_cells_[n];
+      const double level_scale = static_cast<double>(1 << (2 * rc.level));
       const airloads::DiskLoad& load = rr[n].applied;
       for (std::size_t c = 0; c < rc.cells.size(); ++c) {
         const double pz = rc.stencils[c].apply(load.thrust_Pa);
@@ -609,11 +760,13 @@ DiskFlowRun ActuatorDiskFlow::run(const std::vector<airloads::RotorDiskState>& r
         CellForce cf;
         cf.cell = rc.cells[c];
         for (int a = 0; a < 3; ++a)
-          cf.force[static_cast<std::size_t>(a)] = units_.cell_force_to_lattice(f_N(a));
-        forces.push_back(cf);
+          cf.force[static_cast<std::size_t>(a)] =
+              level_scale * units_.cell_force_to_lattice(f_N(a));
+        forces[static_cast<std::size_t>(rc.level)].push_back(cf);
       }
     }
-    solver_->set_forces(forces);
+    for (int l = 0; l < lattice_->levels(); ++l)
+      lattice_->set_forces(l, forces[static_cast<std::size_t>(l)]);
   };
 
   auto ramp_factor = [&](std::int64_t steps_done) {
@@ -627,7 +780,7 @@ DiskFlowRun ActuatorDiskFlow::run(const std::vector<airloads::RotorDiskState>& r
       std::gcd(settings_.sample_interval_steps, mode == DiskLoadMode::blade_element
                                                     ? settings_.load_update_interval_steps
                                                     : settings_.sample_interval_steps);
-  const double cells = static_cast<double>(solver_->grid().size().cells());
+  const double cells = lattice_->cell_updates_per_step();  // MLUPS: real cell updates
   std::int64_t steps = 0;
   bool converged = false;
   bool ramp_done = ramp_steps <= 0;
@@ -635,7 +788,7 @@ DiskFlowRun ActuatorDiskFlow::run(const std::vector<airloads::RotorDiskState>& r
   std::int64_t next_progress = settings_.progress_interval_steps;
   while (steps < settings_.max_steps) {
     const auto n_steps = static_cast<int>(std::min(chunk, settings_.max_steps - steps));
-    solver_->step(n_steps, /*check_last=*/false);
+    lattice_->step(n_steps);  // divergence checks at the interval only
     steps += n_steps;
     const bool sample_now = steps % settings_.sample_interval_steps == 0;
     const bool update_now =
@@ -711,7 +864,7 @@ DiskFlowRun ActuatorDiskFlow::run(const std::vector<airloads::RotorDiskState>& r
   }
 
   // The periodic divergence checks left the last few steps unchecked.
-  solver_->check_divergence();
+  lattice_->check_divergence();
 
   // Time-averaged results over the last window (what was sampled of it if the run stopped
   // before a full window).

@@ -23,6 +23,7 @@
 #include "airloads/actuator_disk.hpp"
 #include "airloads/rotor_disk.hpp"
 #include "airloads/rotor_geometry.hpp"
+#include "solvers/lbm/refinement.hpp"
 #include "solvers/lbm/shapes.hpp"
 #include "solvers/lbm/solver.hpp"
 #include "solvers/lbm/steady_state.hpp"
@@ -59,8 +60,27 @@ struct DiskFlowBody {
   SolidWall wall = SolidWall::HalfwayBounceBack;
 };
 
+// Local grid refinement around the rotors (refinement.hpp, docs/lbm.md "Grid refinement"):
+// `levels` nested boxes, each halving the cell size (cells_per_radius is that of level 0). The
+// finest box spans region_R x R (x, y, z of the case) around the hubs (the bounding box of all
+// hubs, grown by region_R / 2 on every side); each coarser refined box is the next finer one
+// grown by 4 of its own cells on every side. The disks are spread on and sampled from the
+// finest level. levels = 0: the uniform lattice.
+struct DiskFlowRefinement {
+  int levels = 0;
+  Eigen::Vector3d region_R{2.5, 2.5, 1.5};
+  // Where the refinement was given, for the errors that need the lattice (a region that does
+  // not fit the box or does not hold a disk): the input file and a JSON pointer such as
+  // "/cfd/lbm/refinement". Empty file: in-memory settings.
+  std::string file;
+  std::string location = "DiskFlowSettings.refinement";
+  std::string key(const std::string& member) const {
+    return location + (location.starts_with('/') ? "/" : ".") + member;
+  }
+};
+
 struct DiskFlowSettings {
-  int cells_per_radius = 16;                 // Delta x = R / cells_per_radius
+  int cells_per_radius = 16;                 // Delta x = R / cells_per_radius (level 0)
   Eigen::Vector3d domain_R{6.0, 6.0, 10.0};  // box edges in units of R (x, y, z of the case)
   // Where the centre of the rotors' hubs sits in the box, as a fraction of each edge from the
   // x/y/z-min face. Unset: 0.5 - 0.1 w_hat (upstream of the centre against the wind direction
@@ -105,6 +125,7 @@ struct DiskFlowSettings {
   InitialFlow initial_flow = InitialFlow::rest;
   int threads = 0;  // OpenMP threads, 0: default
   int progress_interval_steps = 200;
+  DiskFlowRefinement refinement;  // no bodies with levels > 0 (not supported yet)
 };
 
 struct DiskFlowProgress {
@@ -151,10 +172,11 @@ class ActuatorDiskFlow {
 
   const UnitConversion& units() const { return units_; }
   const DiskFlowSettings& settings() const { return settings_; }
-  const Solver& solver() const { return *solver_; }
+  const Solver& solver() const { return lattice_->level(0); }  // level 0
+  const RefinedLattice& lattice() const { return *lattice_; }
   // Case-frame position of lattice cell (0, 0, 0)'s centre, and the lattice size.
   const Eigen::Vector3d& origin_m() const { return origin_m_; }
-  GridSize grid_size() const { return solver_->grid().size(); }
+  GridSize grid_size() const { return solver().grid().size(); }  // level 0
   Eigen::Vector3d lattice_coordinates(const Eigen::Vector3d& point_m) const;
   // Face types and sponges chosen for the flight condition, one line per face, then one line
   // per solid body.
@@ -181,13 +203,22 @@ class ActuatorDiskFlow {
   // One load per rotor (an entry with an empty grid: none known); AirloadsInputError otherwise.
   void set_disk_loads(std::vector<airloads::DiskLoad> loads);
   // Velocity [m/s], pressure [Pa] relative to ambient, vorticity [1/s] in case-frame metres.
+  // With refinement, level l >= 1 goes to its own file (level_vti_path) on its own spacing;
+  // the level-0 file shows the cell averages of the finer levels where they cover it.
   void write_vti(const std::filesystem::path& path) const;
+  static std::filesystem::path level_vti_path(const std::filesystem::path& path, int level);
 
  private:
   struct RotorCells;  // disk cells of one rotor (actuator_disk_flow.cpp)
   // Turns settings_.bodies into solids of the lattice (LbmInputError naming a body that holds
   // no cell).
   void add_bodies();
+  // Cells (inclusive range) of level `level` that a rotor's spread disk can reach, and the
+  // finest level whose box holds them all (LbmInputError if a finer level covers only part).
+  std::array<CellIndex, 2> disk_cell_range(const airloads::HubFrame& frame,
+                                           const airloads::RotorDiskState& st, int level) const;
+  int disk_level(const airloads::HubFrame& frame, const airloads::RotorDiskState& st,
+                 const std::string& where) const;
   // Fresh field: the momentum-theory slipstream of every rotor (v_h per rotor).
   void initialize_slipstream(const std::vector<airloads::RotorDiskState>& rotors,
                              const std::vector<double>& v_h);
@@ -197,7 +228,7 @@ class ActuatorDiskFlow {
   std::vector<airloads::RotorGeometry> geometry_;
   UnitConversion units_;
   Eigen::Vector3d origin_m_ = Eigen::Vector3d::Zero();
-  std::unique_ptr<Solver> solver_;
+  std::unique_ptr<RefinedLattice> lattice_;  // one level without refinement
   std::vector<RotorCells> rotor_cells_;
   std::vector<airloads::DiskLoad> last_loads_;  // per rotor, from the previous run (may be empty)
   std::vector<int> body_ids_;                   // solver object id of each body

@@ -205,7 +205,39 @@ TEST(CfdSetup, LbmAdapterSettingsCarryEveryCaseKey) {
   EXPECT_EQ(f.load_update_interval_steps, 20);
   EXPECT_EQ(f.load_relaxation, 0.5);
   EXPECT_EQ(f.threads, 2);
+  EXPECT_EQ(f.refinement.levels, 0);  // full.json has bodies, which refinement does not take
+  EXPECT_TRUE(f.refinement.region_R.isApprox(Eigen::Vector3d(3.0, 3.0, 2.0)));
   EXPECT_EQ(c.cfd.load.mode, CfdLoadMode::uniform);
+}
+
+TEST(CfdSetup, LbmRefinementKeysReachTheFlowAndBadOnesNameTheirPointer) {
+  const Case c = parse(case_text(
+      "cosine",
+      R"({"solver": "lbm", "lbm": {"refinement": {"levels": 2, "region_R": [3, 3.5, 2]}}})"));
+  const lbm::DiskFlowSettings f = lbm_adapter_settings(c, lbm::DiskLoadMode::uniform_thrust).flow;
+  EXPECT_EQ(f.refinement.levels, 2);
+  EXPECT_TRUE(f.refinement.region_R.isApprox(Eigen::Vector3d(3.0, 3.5, 2.0)));
+  EXPECT_EQ(f.refinement.location, "/cfd/lbm/refinement");
+  EXPECT_EQ(f.refinement.key("region_R"), "/cfd/lbm/refinement/region_R");
+  // Defaults: one level, 2.5 x 2.5 x 1.5 R; no block: uniform.
+  const Case d = parse(case_text("cosine", R"({"solver": "lbm", "lbm": {"refinement": {}}})"));
+  EXPECT_EQ(lbm_adapter_settings(d, lbm::DiskLoadMode::uniform_thrust).flow.refinement.levels, 1);
+  const Case u = parse(case_text("cosine", R"({"solver": "lbm"})"));
+  EXPECT_EQ(lbm_adapter_settings(u, lbm::DiskLoadMode::uniform_thrust).flow.refinement.levels, 0);
+  auto rejected_at = [](const std::string& lbm_block, const std::string& pointer) {
+    try {
+      parse(case_text("cosine", R"({"solver": "lbm", "lbm": )" + lbm_block + "}"));
+      ADD_FAILURE() << "accepted " << lbm_block;
+    } catch (const CaseError& e) {
+      EXPECT_EQ(e.location().rfind(pointer, 0), 0u) << e.what();
+    }
+  };
+  rejected_at(R"({"refinement": {"levels": 4}})", "/cfd/lbm/refinement/levels");
+  rejected_at(R"({"refinement": {"region_R": [3, 0, 2]}})", "/cfd/lbm/refinement/region_R");
+  rejected_at(R"({"refinement": {"level": 1}})", "/cfd/lbm/refinement");
+  rejected_at(R"({"refinement": {"levels": 1},
+      "bodies": [{"type": "sphere", "centre_m": [0, 0, 0], "radius_m": 0.1}]})",
+              "/cfd/lbm/refinement");
 }
 
 TEST(CfdSetup, FvAdapterSettingsCarryTheSolverKeys) {

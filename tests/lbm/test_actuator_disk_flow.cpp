@@ -324,5 +324,111 @@ TEST(ActuatorDiskFlow, BadInputsAreInputErrors) {
   EXPECT_THROW(flow.run({}, DiskLoadMode::uniform_thrust), LbmInputError);
 }
 
+// A refined lattice around the disk: level 0 at 6 cells per radius, one level (12 cells per
+// radius) over 3 x 3 x 1.5 R around the hub.
+DiskFlowSettings refined_settings() {
+  DiskFlowSettings s = small_settings();
+  s.domain_R = Eigen::Vector3d(4.0, 4.0, 4.0);
+  s.refinement.levels = 1;
+  s.refinement.region_R = Eigen::Vector3d(3.0, 3.0, 1.5);
+  return s;
+}
+
+// Sum over the levels of the z components of the cell forces, in newtons: a level-l cell force
+// is 4^l times the level-0 lattice value of the same force (F dt_l^2 / (rho dx_l^4)).
+double applied_force_z_all_levels_N(const ActuatorDiskFlow& flow) {
+  double sum = 0.0;
+  for (int l = 0; l < flow.lattice().levels(); ++l) {
+    for (const CellForce& f : flow.lattice().level(l).forces())
+      sum += flow.units().cell_force_to_physical(f.force[2]) / static_cast<double>(1 << (2 * l));
+  }
+  return sum;
+}
+
+TEST(ActuatorDiskFlow, RefinedDiskSitsOnTheFinestLevelWithItsWholeThrust) {
+  const auto g = rectangular_rotor(kR, 4, 0.08);
+  DiskFlowSettings s = refined_settings();
+  s.max_steps = 80;
+  ActuatorDiskFlow flow(s, sea_level(), {g}, {kThrust});
+  ASSERT_EQ(flow.lattice().levels(), 2);
+  const std::string described = flow.describe_boundaries();
+  EXPECT_NE(described.find("refinement level 1: 36 x 36 x 18 cells"), std::string::npos)
+      << described;
+  const auto state = disk_state(g, small_grid(), kOmega, kThrust);
+  const DiskFlowRun run = flow.run({state}, DiskLoadMode::uniform_thrust);
+  // Every forced cell is on level 1, and the fluid there receives -T along the shaft (the
+  // 60-step ramp is over): the weights are renormalised to the annulus on that level.
+  EXPECT_TRUE(flow.lattice().level(0).forces().empty());
+  EXPECT_EQ(flow.forced_cells(), flow.lattice().level(1).forces().size());
+  EXPECT_NEAR(applied_force_z_all_levels_N(flow), -kThrust, 1e-9 * kThrust);
+  // The disk drives air down through it, sampled on level 1.
+  EXPECT_GT(run.rotors[0].inflow_ratio_mean, 0.0);
+  EXPECT_LT(flow.velocity_m_s(Eigen::Vector3d(0.5 * kR, 0.0, -0.1 * kR)).z(), 0.0);
+  // MLUPS counts the real cell updates: 18^3 ... per level-0 step plus twice level 1's cells.
+  EXPECT_GT(run.mlups, 0.0);
+}
+
+TEST(ActuatorDiskFlow, RefinedRestartAndVtkWriteOneFilePerLevel) {
+  const auto g = rectangular_rotor(kR, 4, 0.08);
+  DiskFlowSettings s = refined_settings();
+  s.max_steps = 30;
+  const auto state = disk_state(g, small_grid(), kOmega, kThrust);
+  ActuatorDiskFlow a(s, sea_level(), {g}, {kThrust});
+  a.run({state}, DiskLoadMode::uniform_thrust);
+  const auto file = temp_file("refined_restart.bin");
+  a.save_restart(file);
+  const DiskFlowRun ra = a.run({state}, DiskLoadMode::uniform_thrust);
+  ActuatorDiskFlow b(s, sea_level(), {g}, {kThrust});
+  b.load_restart(file);
+  const DiskFlowRun rb = b.run({state}, DiskLoadMode::uniform_thrust);
+  EXPECT_EQ(ra.rotors[0].inflow_ratio_mean, rb.rotors[0].inflow_ratio_mean);
+  // A uniform lattice's file (no covered box) does not load into the refined one.
+  DiskFlowSettings u = s;
+  u.refinement.levels = 0;
+  ActuatorDiskFlow c(u, sea_level(), {g}, {kThrust});
+  c.save_restart(file);
+  EXPECT_THROW(a.load_restart(file), LbmInputError);
+  std::filesystem::remove(file);
+  std::filesystem::remove(RefinedLattice::level_path(file, 1));
+  const auto vti = temp_file("refined.vti");
+  b.write_vti(vti);
+  const auto vti1 = ActuatorDiskFlow::level_vti_path(vti, 1);
+  EXPECT_EQ(vti1.filename().string(), "rotorcouple_disk_flow_refined.level1.vti");
+  ASSERT_TRUE(std::filesystem::exists(vti));
+  ASSERT_TRUE(std::filesystem::exists(vti1));
+  EXPECT_GT(std::filesystem::file_size(vti1), 1000u);
+  std::filesystem::remove(vti);
+  std::filesystem::remove(vti1);
+}
+
+TEST(ActuatorDiskFlow, RefinedRegionsThatDoNotFitAreInputErrors) {
+  const auto g = rectangular_rotor(kR, 4, 0.08);
+  // Too large for the box: named by the location given with the settings.
+  DiskFlowSettings s = refined_settings();
+  s.refinement.region_R = Eigen::Vector3d(3.8, 3.0, 1.5);
+  s.refinement.file = "case.json";
+  s.refinement.location = "/cfd/lbm/refinement";
+  try {
+    ActuatorDiskFlow flow(s, sea_level(), {g}, {kThrust});
+    ADD_FAILURE() << "a region larger than the box was accepted";
+  } catch (const LbmInputError& e) {
+    EXPECT_NE(std::string(e.what()).find("/cfd/lbm/refinement/region_R"), std::string::npos)
+        << e.what();
+    EXPECT_NE(std::string(e.what()).find("case.json"), std::string::npos) << e.what();
+  }
+  // Too small for the disk (2 R at 12 cells per radius: the ramp and the cell of margin stick
+  // out): the run says so instead of cutting the disk.
+  s = refined_settings();
+  s.refinement.region_R = Eigen::Vector3d(2.0, 2.0, 1.5);
+  ActuatorDiskFlow flow(s, sea_level(), {g}, {kThrust});
+  EXPECT_THROW(
+      flow.run({disk_state(g, small_grid(), kOmega, kThrust)}, DiskLoadMode::uniform_thrust),
+      LbmInputError);
+  // Bodies and refinement together are not supported yet.
+  s = refined_settings();
+  s.bodies = hub_and_fuselage();
+  EXPECT_THROW(ActuatorDiskFlow(s, sea_level(), {g}, {kThrust}), LbmInputError);
+}
+
 }  // namespace
 }  // namespace rotorcouple::lbm
