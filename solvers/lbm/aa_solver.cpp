@@ -342,16 +342,26 @@ class SolverImpl final : public Solver {
     // The last step had the parity opposite to the one the next step will have.
     const int last = static_cast<int>((step_ + 1) & 1);
     const Real* const f = store_.data();
-    for (std::size_t n = 0; n < refs.size(); ++n)
-      values[n] = static_cast<double>(f[post(last, refs[n].storage_index, refs[n].direction)]);
+    const auto count = static_cast<std::int64_t>(refs.size());
+#pragma omp parallel for num_threads(threads_) schedule(static) if (parallel(refs.size(), 65536))
+    for (std::int64_t n = 0; n < count; ++n) {
+      const PopulationRef& r = refs[static_cast<std::size_t>(n)];
+      values[static_cast<std::size_t>(n)] =
+          static_cast<double>(f[post(last, r.storage_index, r.direction)]);
+    }
   }
 
   void write_incoming(std::span<const PopulationRef> refs,
                       std::span<const double> values) override {
     const int next = static_cast<int>(step_ & 1);
     Real* const f = store_.data();
-    for (std::size_t n = 0; n < refs.size(); ++n)
-      f[incoming(next, refs[n].storage_index, refs[n].direction)] = static_cast<Real>(values[n]);
+    const auto count = static_cast<std::int64_t>(refs.size());
+#pragma omp parallel for num_threads(threads_) schedule(static) if (parallel(refs.size(), 65536))
+    for (std::int64_t n = 0; n < count; ++n) {
+      const PopulationRef& r = refs[static_cast<std::size_t>(n)];
+      f[incoming(next, r.storage_index, r.direction)] =
+          static_cast<Real>(values[static_cast<std::size_t>(n)]);
+    }
   }
 
  protected:

@@ -1,9 +1,13 @@
 // Nested 2:1 refinement of the D3Q19 lattice (scheme and sources in refinement.hpp).
 #include "solvers/lbm/refinement.hpp"
 
+#include <omp.h>
+
 #include <algorithm>
 #include <cmath>
+#include <stdexcept>
 #include <string>
+#include <utility>
 
 #include "solvers/lbm/lbm_error.hpp"
 
@@ -85,18 +89,15 @@ SolverConfig fine_config(const SolverConfig& coarse, const CellBox& box) {
 // ghost cell g at k * n_ghost + g.
 class LevelInterface {
  public:
-  LevelInterface(const Grid& coarse, const Grid& fine, const CellBox& box);
+  LevelInterface(const Grid& coarse, const Grid& fine, const CellBox& box, int threads);
 
   // After a coarse step: ghost cell <- the post-collision populations of its coarse cell, all 8
   // fine cells of a coarse cell alike (homogeneous explosion, Rohde et al. 2006).
+  // Only the ghost values that something reads later are written (Copy lists, below).
   void explode(const Solver& coarse) {
     coarse.read_post_collision(coarse_post_refs_, coarse_post_);
-    const std::size_t n = ghost_cells_;
-    for (std::size_t g = 0; g < n; ++g) {
-      const std::size_t parent = static_cast<std::size_t>(ghost_parent_[g]) * kQ;
-      for (std::size_t k = 0; k < kQ; ++k)
-        ghost_[k * n + g] = coarse_post_[parent + k];
-    }
+    copy(explode_, coarse_post_, ghost_);
+    substep_ = 0;
   }
 
   // After each fine step: the fine face cells take their incoming populations from outside from
@@ -104,55 +105,87 @@ class LevelInterface {
   // face cells sent out. The ghost cells are not collided.
   void exchange_after_fine_step(Solver& fine) {
     fine.read_post_collision(fine_out_refs_, fine_out_);
-    for (std::size_t m = 0; m < fine_in_.size(); ++m)
-      fine_in_[m] = ghost_[static_cast<std::size_t>(fine_in_source_[m])];
+    copy(fine_in_copies_, ghost_, fine_in_);
     fine.write_incoming(fine_in_refs_, fine_in_);
-    for (std::size_t v = 0; v < pull_.size(); ++v) {
-      const std::int64_t p = pull_[v];
-      ghost_next_[v] = p >= 0
-                           ? ghost_[static_cast<std::size_t>(p)]
-                           : (p == kNoSource ? 0.0 : fine_out_[static_cast<std::size_t>(-p - 2)]);
-    }
+    const auto& pull = pull_[static_cast<std::size_t>(substep_)];
+    copy(pull.from_ghost, ghost_, ghost_next_);
+    copy(pull.from_fine, fine_out_, ghost_next_);
     ghost_.swap(ghost_next_);
+    substep_ = std::min(substep_ + 1, 1);
   }
 
   // After the two fine steps: a coarse shell population whose path touched the fine box becomes
   // the mean of the populations of its 8 ghost cells (coalescence; 1/8 = the volume ratio).
   void coalesce(Solver& coarse) {
-    for (std::size_t m = 0; m < coarse_in_.size(); ++m) {
-      const std::int64_t* s = &coarse_in_sources_[8 * m];
+    const auto count = static_cast<std::int64_t>(coarse_in_.size());
+#pragma omp parallel for num_threads(threads_) schedule(static) if (count > kParallelItems / 8)
+    for (std::int64_t m = 0; m < count; ++m) {
+      const std::int64_t* s = &coarse_in_sources_[8 * static_cast<std::size_t>(m)];
       double sum = 0.0;
       for (int c = 0; c < 8; ++c)
         sum += ghost_[static_cast<std::size_t>(s[c])];
-      coarse_in_[m] = 0.125 * sum;
+      coarse_in_[static_cast<std::size_t>(m)] = 0.125 * sum;
     }
     coarse.write_incoming(coarse_in_refs_, coarse_in_);
   }
 
-  std::size_t ghost_cells() const { return ghost_cells_; }
+  std::size_t ghost_cells() const {
+    return ghost_cells_;
+  }
 
  private:
   static constexpr std::int64_t kNoSource = -1;  // a path from beyond the shell: never used
 
+  // value[to] = source[from]
+  struct Copy {
+    std::size_t to;
+    std::size_t from;
+  };
+  // The pull of one fine step, restricted to the ghost values read afterwards: after the first
+  // fine step those the second step's face cells and pull read, after the second those the
+  // coalescence reads (the shell is two cells deep, so most ghost values are never needed).
+  struct Pull {
+    std::vector<Copy> from_ghost;  // from another ghost value
+    std::vector<Copy> from_fine;   // from fine_out_ (a fine face cell's post-collision value)
+  };
+  void restrict_to_needed(const std::vector<std::int64_t>& pull);
+  // to[c.to] = from[c.from] for every copy; thread-shared when long (distinct targets).
+  static constexpr std::int64_t kParallelItems = 65536;
+  void copy(const std::vector<Copy>& copies, const std::vector<double>& from,
+            std::vector<double>& to) const {
+    const auto count = static_cast<std::int64_t>(copies.size());
+    const Copy* const c = copies.data();
+    const double* const src = from.data();
+    double* const dst = to.data();
+#pragma omp parallel for num_threads(threads_) schedule(static) if (count > kParallelItems)
+    for (std::int64_t m = 0; m < count; ++m)
+      dst[c[m].to] = src[c[m].from];
+  }
+
+  int threads_ = 1;
+
   std::size_t ghost_cells_ = 0;
+  int substep_ = 0;
   std::vector<double> ghost_, ghost_next_;
-  std::vector<Solver::PopulationRef> coarse_post_refs_;  // 19 per coarse shell cell
+  std::vector<Solver::PopulationRef> coarse_post_refs_;  // those the explosion needs
   std::vector<double> coarse_post_;
   std::vector<std::int32_t> ghost_parent_;  // coarse shell cell of each ghost cell
-  // Source of ghost value v = k * n + g in the pull: >= 0 a ghost value, -2 - m the post-
-  // collision population fine_out_[m] of a fine face cell, kNoSource none.
-  std::vector<std::int64_t> pull_;
+  std::vector<Copy> explode_;               // ghost value <- coarse_post_
+  std::array<Pull, 2> pull_;
   std::vector<Solver::PopulationRef> fine_out_refs_;
   std::vector<double> fine_out_;
   std::vector<Solver::PopulationRef> fine_in_refs_;
   std::vector<std::int64_t> fine_in_source_;  // ghost value each fine incoming comes from
+  std::vector<Copy> fine_in_copies_;          // fine_in_[m] <- ghost_[fine_in_source_[m]]
   std::vector<double> fine_in_;
   std::vector<Solver::PopulationRef> coarse_in_refs_;
   std::vector<std::int64_t> coarse_in_sources_;  // 8 ghost values per coalesced population
   std::vector<double> coarse_in_;
 };
 
-LevelInterface::LevelInterface(const Grid& coarse, const Grid& fine, const CellBox& box) {
+LevelInterface::LevelInterface(const Grid& coarse, const Grid& fine, const CellBox& box,
+                               int threads)
+    : threads_(threads) {
   const GridSize& nf = fine.size();
   const CellIndex flo{0, 0, 0}, fhi{nf.nx, nf.ny, nf.nz};
   // Dense index of the extended fine box -2 <= f < n + 2: ghost number or -1 (fine box).
@@ -201,19 +234,19 @@ LevelInterface::LevelInterface(const Grid& coarse, const Grid& fine, const CellB
   }
   coarse_post_.assign(coarse_post_refs_.size(), 0.0);
 
-  // Streaming of the ghost shell and the fine face cells' populations from outside.
-  pull_.assign(n * kQ, kNoSource);
+  // Streaming of the ghost shell and the fine face cells' populations from outside. Source of
+  // ghost value v = k * n + g: >= 0 a ghost value, -2 - m fine_out_[m], kNoSource none.
+  std::vector<std::int64_t> pull(n * kQ, kNoSource);
   for (std::size_t g = 0; g < n; ++g) {
     for (int k = 0; k < kQ; ++k) {
       const auto& c = d3q19::kVelocity[static_cast<std::size_t>(k)];
       const std::size_t v = static_cast<std::size_t>(k) * n + g;
       const CellIndex from = add(ghost_cell[g], c, -1);
       if (in_range(from, flo, fhi)) {
-        pull_[v] = -2 - static_cast<std::int64_t>(fine_out_refs_.size());
+        pull[v] = -2 - static_cast<std::int64_t>(fine_out_refs_.size());
         fine_out_refs_.push_back({fine.index(from), k});
       } else if (in_ext(from)) {
-        pull_[v] =
-            static_cast<std::int64_t>(k) * static_cast<std::int64_t>(n) + ghost_of[ext(from)];
+        pull[v] = static_cast<std::int64_t>(k) * static_cast<std::int64_t>(n) + ghost_of[ext(from)];
       }
       const CellIndex to = add(ghost_cell[g], c);
       if (in_range(to, flo, fhi)) {
@@ -224,6 +257,8 @@ LevelInterface::LevelInterface(const Grid& coarse, const Grid& fine, const CellB
   }
   fine_out_.assign(fine_out_refs_.size(), 0.0);
   fine_in_.assign(fine_in_refs_.size(), 0.0);
+  for (std::size_t q = 0; q < fine_in_source_.size(); ++q)
+    fine_in_copies_.push_back({q, static_cast<std::size_t>(fine_in_source_[q])});
 
   // Coalescence: population k of coarse shell cell A where one of its 8 fine particles was in
   // the fine box one or two fine steps earlier (g - c_k or g - 2 c_k inside). Elsewhere every
@@ -245,6 +280,55 @@ LevelInterface::LevelInterface(const Grid& coarse, const Grid& fine, const CellB
     }
   }
   coarse_in_.assign(coarse_in_refs_.size(), 0.0);
+  restrict_to_needed(pull);
+}
+
+// Which ghost values are read, backwards from the end of a coarse step: after the second pull
+// the coalescence sources; after the first the second step's face-cell sources and what the
+// second pull reads; after the explosion the first step's face-cell sources and what the first
+// pull reads.
+void LevelInterface::restrict_to_needed(const std::vector<std::int64_t>& pull) {
+  const std::size_t values = pull.size();
+  std::vector<char> needed(values, 0);
+  for (std::int64_t v : coarse_in_sources_)
+    needed[static_cast<std::size_t>(v)] = 1;
+  for (int step = 1; step >= 0; --step) {
+    Pull& p = pull_[static_cast<std::size_t>(step)];
+    std::vector<char> before(values, 0);
+    for (std::int64_t v : fine_in_source_)
+      before[static_cast<std::size_t>(v)] = 1;
+    for (std::size_t v = 0; v < values; ++v) {
+      if (!needed[v]) continue;
+      const std::int64_t src = pull[v];
+      if (src >= 0) {
+        p.from_ghost.push_back({v, static_cast<std::size_t>(src)});
+        before[static_cast<std::size_t>(src)] = 1;
+      } else if (src != kNoSource) {
+        p.from_fine.push_back({v, static_cast<std::size_t>(-src - 2)});
+      } else {
+        // Paths that start beyond the shell reach neither the fine box nor a coalesced value
+        // within two fine steps (refinement.hpp); a needed value without a source is a bug.
+        throw std::logic_error("LevelInterface: a ghost value that is read has no source");
+      }
+    }
+    needed.swap(before);
+  }
+  // The explosion reads only the coarse post-collision populations that feed a needed value.
+  const std::size_t n = ghost_cells_;
+  std::vector<std::int64_t> slot(coarse_post_refs_.size(), -1);  // 19 per shell cell -> read
+  std::vector<Solver::PopulationRef> reads;
+  for (std::size_t v = 0; v < values; ++v) {
+    if (!needed[v]) continue;
+    const std::size_t k = v / n, g = v % n;
+    const std::size_t all = static_cast<std::size_t>(ghost_parent_[g]) * kQ + k;
+    if (slot[all] < 0) {
+      slot[all] = static_cast<std::int64_t>(reads.size());
+      reads.push_back(coarse_post_refs_[all]);
+    }
+    explode_.push_back({v, static_cast<std::size_t>(slot[all])});
+  }
+  coarse_post_refs_ = std::move(reads);
+  coarse_post_.assign(coarse_post_refs_.size(), 0.0);
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -264,7 +348,9 @@ RefinedLattice::RefinedLattice(const RefinedConfig& config) : config_(config) {
     validate_box(box, coarse.config().size, l);
     auto fine = Solver::create(fine_config(coarse.config(), box));
     coarse.add_solid(covered_shape(box));
-    interfaces_.push_back(std::make_unique<LevelInterface>(coarse.grid(), fine->grid(), box));
+    const int threads = config.coarse.threads > 0 ? config.coarse.threads : omp_get_max_threads();
+    interfaces_.push_back(
+        std::make_unique<LevelInterface>(coarse.grid(), fine->grid(), box, threads));
     levels_.push_back(std::move(fine));
   }
 }
