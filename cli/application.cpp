@@ -45,7 +45,7 @@ const std::vector<Command>& commands() {
        "periodic rotor response (ms)",
        {1,
         2,
-        {"json", "forced-disk"},
+        {"json", "forced-disk", "refined"},
         {"cells", "threads", "precision", "steps", "repeats", "smagorinsky", "airfoil"}},
        run_bench},
       {"serve-request",

@@ -1,5 +1,5 @@
 // rotorcouple bench lbm [--cells N] [--threads T] [--precision double|float] [--steps S]
-//                       [--repeats K] [--smagorinsky C] [--forced-disk] [--json]
+//                       [--repeats K] [--smagorinsky C] [--forced-disk] [--refined] [--json]
 // Kernel speed in million lattice-cell updates per second (DESIGN.md §5).
 // rotorcouple bench comprehensive [CASE.json | --airfoil TABLE] [--repeats K] [--json]
 // Thread CPU time of one periodic response with loads (issue 3: 4 blades x 40 elements x 72
@@ -114,6 +114,7 @@ int run_bench(const Arguments& args, std::ostream& out, std::ostream& /*err*/) {
   options.steps = static_cast<int>(checked(args, "steps", 0, 0, 1000000));
   options.repeats = static_cast<int>(checked(args, "repeats", 3, 1, 100));
   options.forced_disk = args.flag("forced-disk");
+  options.refined = args.flag("refined");  // one refinement level over the middle half
   if (const auto cs = args.number("smagorinsky")) {
     if (*cs < 0.0 || *cs > 1.0)
       throw InputError("", "command line", "--smagorinsky " + std::to_string(*cs),
@@ -132,6 +133,10 @@ int run_bench(const Arguments& args, std::ostream& out, std::ostream& /*err*/) {
     out << "D3Q19 kernel, " << r.cells << " cells, " << r.threads << " thread(s), " << precision
         << ": " << r.mlups << " MLUPS (" << r.bytes_per_cell << " bytes/cell, " << r.steps
         << " steps in " << r.seconds << " s, cpu utilisation " << r.cpu_utilization << ")\n";
+    if (r.refined)
+      out << "refined (one level over the middle half): " << r.mlups
+          << " MLUPS counted per real cell update, " << r.fine_equivalent_mlups
+          << " MLUPS per fine-equivalent cell\n";
   }
   return exit_success;
 }

@@ -9,6 +9,8 @@
 #include <sstream>
 #include <vector>
 
+#include "solvers/lbm/refinement.hpp"
+
 namespace rotorcouple::lbm {
 namespace {
 double process_cpu_seconds() {
@@ -18,7 +20,70 @@ double process_cpu_seconds() {
 }
 }  // namespace
 
+namespace {
+
+// The refined cube: the same field, one level over cells n/4 .. 3n/4 (refinement.hpp).
+BenchmarkResult run_refined_benchmark(const BenchmarkOptions& options) {
+  const int n = options.cells_per_side;
+  RefinedConfig config;
+  config.coarse.size = {n, n, n};
+  config.coarse.precision = options.precision;
+  config.coarse.relaxation_time = 0.52;
+  config.coarse.smagorinsky_constant = options.smagorinsky_constant;
+  config.coarse.threads = options.threads > 0 ? options.threads : omp_get_max_threads();
+  config.coarse.divergence_check_interval = 0;
+  config.boxes = {{{n / 4, n / 4, n / 4}, {3 * n / 4, 3 * n / 4, 3 * n / 4}}};
+  RefinedLattice lattice(config);
+  const double k = 2.0 * std::numbers::pi / n;
+  lattice.initialize([&](const Vec3& p) {
+    const double x = k * p[0], y = k * p[1], z = k * p[2];
+    return FlowSample{1.0,
+                      {0.05 * std::sin(x) * std::cos(y) * std::cos(z),
+                       -0.05 * std::cos(x) * std::sin(y) * std::cos(z), 0.0}};
+  });
+  using Clock = std::chrono::steady_clock;
+  lattice.step(2);  // warm-up
+  int steps = options.steps;
+  if (steps <= 0) {
+    const auto t0 = Clock::now();
+    lattice.step(2);
+    const double per_step = std::chrono::duration<double>(Clock::now() - t0).count() / 2.0;
+    steps = std::max(2, static_cast<int>(std::ceil(1.0 / std::max(per_step, 1e-6))));
+  }
+  double seconds = 0.0, cpu_seconds = 0.0;
+  for (int r = 0; r < std::max(1, options.repeats); ++r) {
+    const auto t0 = Clock::now();
+    const double cpu0 = process_cpu_seconds();
+    lattice.step(steps);
+    const double wall = std::chrono::duration<double>(Clock::now() - t0).count();
+    if (r == 0 || wall < seconds) {
+      seconds = wall;
+      cpu_seconds = process_cpu_seconds() - cpu0;
+    }
+  }
+  lattice.check_divergence();
+  const auto coarse_fluid = static_cast<double>(n) * n * n - std::pow(n / 2, 3);
+  const auto fine_cells = static_cast<double>(lattice.level(1).config().size.cells());
+  BenchmarkResult r;
+  r.refined = true;
+  r.cells = static_cast<std::int64_t>(coarse_fluid + fine_cells);
+  r.threads = config.coarse.threads;
+  r.precision = options.precision;
+  r.bytes_per_cell = d3q19::kQ * bytes_per_value(options.precision);
+  r.bytes_moved_per_cell = 2 * r.bytes_per_cell;
+  r.steps = steps;
+  r.seconds = seconds;
+  r.cpu_utilization = cpu_seconds / (seconds * r.threads);
+  r.mlups = (coarse_fluid + 2.0 * fine_cells) * steps / seconds / 1e6;
+  r.fine_equivalent_mlups = lattice.fine_equivalent_updates_per_step() * steps / seconds / 1e6;
+  r.smagorinsky_constant = options.smagorinsky_constant;
+  return r;
+}
+
+}  // namespace
+
 BenchmarkResult run_kernel_benchmark(const BenchmarkOptions& options) {
+  if (options.refined) return run_refined_benchmark(options);
   const int n = options.cells_per_side;
   SolverConfig config;
   config.size = {n, n, n};
@@ -107,7 +172,9 @@ std::string to_json(const BenchmarkResult& r) {
     << ", \"bytes_moved_per_cell_step\": " << r.bytes_moved_per_cell << ", \"steps\": " << r.steps
     << ", \"seconds\": " << r.seconds << ", \"cpu_utilization\": " << r.cpu_utilization
     << ", \"forced_cells\": " << r.forced_cells
-    << ", \"smagorinsky_constant\": " << r.smagorinsky_constant << "}";
+    << ", \"smagorinsky_constant\": " << r.smagorinsky_constant;
+  if (r.refined) s << ", \"refined\": true, \"fine_equivalent_mlups\": " << r.fine_equivalent_mlups;
+  s << "}";
   return s.str();
 }
 

@@ -19,6 +19,9 @@ struct BenchmarkOptions {
   // Forces on a disk-shaped slab (radius n/4, two cells thick) through the centre, to measure
   // the cost of the separate forcing passes.
   bool forced_disk = false;
+  // Grid refinement (refinement.hpp): the cube is level 0 and one finer level covers its middle
+  // half along every axis (an eighth of the volume at twice the resolution).
+  bool refined = false;
 };
 
 struct BenchmarkResult {
@@ -35,6 +38,11 @@ struct BenchmarkResult {
   double cpu_utilization = 0.0;
   std::int64_t forced_cells = 0;
   double smagorinsky_constant = 0.0;
+  // Refined: mlups counts the real cell updates (level-0 fluid cells once, level-1 cells twice
+  // per level-0 step), fine_equivalent_mlups those of a uniform lattice at the fine spacing over
+  // the whole cube ((2n)^3 cells, two steps) in the same time; cells is the real cells.
+  bool refined = false;
+  double fine_equivalent_mlups = 0.0;
 };
 
 BenchmarkResult run_kernel_benchmark(const BenchmarkOptions& options);
