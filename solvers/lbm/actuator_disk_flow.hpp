@@ -99,7 +99,9 @@ struct DiskFlowSettings {
   std::string bodies_file;
   std::string bodies_location = "DiskFlowSettings::bodies";
   double max_lattice_velocity = 0.1;  // |V_inf| + 2 v_h maps to this (units.hpp)
-  double relaxation_time = 0.505;     // tau; lattice viscosity (tau - 1/2)/3
+  // tau of level 0; lattice viscosity (tau - 1/2)/3. With refinement level l has
+  // 1/2 + 2^l (tau - 1/2): the same physical viscosity on every level (refinement.hpp).
+  double relaxation_time = 0.505;
   double smagorinsky_constant = 0.1;
   Precision precision = Precision::Double;
   // Gaussian width w of the disk-normal spreading. The spread disk is a stack of thin disks,
