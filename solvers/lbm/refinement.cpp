@@ -129,10 +129,6 @@ class LevelInterface {
     coarse.write_incoming(coarse_in_refs_, coarse_in_);
   }
 
-  std::size_t ghost_cells() const {
-    return ghost_cells_;
-  }
-
  private:
   static constexpr std::int64_t kNoSource = -1;  // a path from beyond the shell: never used
 

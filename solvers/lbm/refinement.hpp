@@ -30,9 +30,13 @@
 // covered box would receive is taken by the fine level as 8 equal fine populations, and every
 // fine population that leaves the fine box arrives in exactly one coarse cell with weight 1/8
 // (the volume ratio); no population is rescaled (the non-equilibrium rescaling of Dupuis &
-// Chopard, Phys. Rev. E 67, 066707, 2003, is left out because it would break this).
-// Test: tests/lbm/test_refinement.cpp (mass to rounding, shear-wave order, uniform agreement,
-// pulse reflection).
+// Chopard, Phys. Rev. E 67, 066707, 2003, is left out because it would break this). The price:
+// a population keeps the non-equilibrium part of the level it left, whose post-collision stress
+// differs between the levels by rho cs^2 S dt_l / 2, so the scheme is first order in the
+// interface layer (shear wave: global order 1.2-1.3, docs/lbm.md "Grid refinement").
+// Tests: tests/lbm/test_refinement.cpp (mass and momentum to rounding, restart, shear-wave
+// order, pulse reflection), tests/lbm/slow/test_refinement_physics.cpp (three resolutions,
+// against a uniform fine lattice, hover disk against the uniform fine box).
 
 #include <array>
 #include <filesystem>
