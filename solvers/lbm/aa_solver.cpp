@@ -337,6 +337,33 @@ class SolverImpl final : public Solver {
     }
   }
 
+  void read_post_collision(std::span<const PopulationRef> refs,
+                           std::span<double> values) const override {
+    // The last step had the parity opposite to the one the next step will have.
+    const int last = static_cast<int>((step_ + 1) & 1);
+    const Real* const f = store_.data();
+    const auto count = static_cast<std::int64_t>(refs.size());
+#pragma omp parallel for num_threads(threads_) schedule(static) if (parallel(refs.size(), 65536))
+    for (std::int64_t n = 0; n < count; ++n) {
+      const PopulationRef& r = refs[static_cast<std::size_t>(n)];
+      values[static_cast<std::size_t>(n)] =
+          static_cast<double>(f[post(last, r.storage_index, r.direction)]);
+    }
+  }
+
+  void write_incoming(std::span<const PopulationRef> refs,
+                      std::span<const double> values) override {
+    const int next = static_cast<int>(step_ & 1);
+    Real* const f = store_.data();
+    const auto count = static_cast<std::int64_t>(refs.size());
+#pragma omp parallel for num_threads(threads_) schedule(static) if (parallel(refs.size(), 65536))
+    for (std::int64_t n = 0; n < count; ++n) {
+      const PopulationRef& r = refs[static_cast<std::size_t>(n)];
+      f[incoming(next, r.storage_index, r.direction)] =
+          static_cast<Real>(values[static_cast<std::size_t>(n)]);
+    }
+  }
+
  protected:
   void advance_one() override {
     const int parity = static_cast<int>(step_ & 1);
