@@ -253,7 +253,7 @@ BladeElementDisk::PointResult BladeElementDisk::evaluate(
   const SectionKinematics kin = section_kinematics(flow);
   AirfoilCoefficients c = coefficients(station, kin.alpha_rad, kin.mach);
   // "lift-factor": the rotor's tip loss as a factor on the lift, as in the comprehensive module
-  // (tip_loss.hpp). "prandtl-inflow" has put the tip into the inflow instead.
+  // (tip_loss.hpp). The inflow treatments have put the tip into U_P instead.
   if (tip_treatment_.model == DiskTipModel::lift_factor)
     c.cl *= tip_loss_factor(station, kin.inflow_angle_rad);
   PointResult out;

@@ -23,8 +23,8 @@
 //    value (v_CFD = v_own) this is v_CFD / F; where it does not (the smeared disk edge, the
 //    vortex of the disk's own pressure jump), the correction still follows the blade's load
 //    and not the CFD's error there. F is Prandtl's tip factor times, with root_loss, his root
-//    factor at the root cutout (tip_loss.hpp), from the section's own inflow angle, so
-//    v_blade is found by a scalar root solve per section. The lift is not scaled: the fluid
+//    factor at the root cutout (tip_loss.hpp), at the helix angle of the blade's own wake,
+//    atan((V_n + v_own) / U_T); v_blade is found by a scalar root solve per section. The lift is not scaled: the fluid
 //    receives the blade's whole load, which is itself reduced at the tip by the larger inflow.
 //  - "edge-corrected" (the default): "prandtl-inflow" plus a correction of the disk's own edge
 //    vortex. A disk whose load ends at its edge carries a steady vortex there (the pressure jump
