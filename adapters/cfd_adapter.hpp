@@ -38,8 +38,12 @@ struct CfdDiagnostics {
   std::int64_t steps = 0;  // time steps or iterations of this run
   double residual = 0.0;   // solver's steady-state measure at the end (relative)
   double wall_time_s = 0.0;
-  bool converged = false;  // reached its steady-state tolerance within its step limit
-  std::string message;     // one line for the log ("steady after 4200 steps", ...)
+  // A valid result: steady within its tolerance, or (stationary = true) an unsteady but
+  // statistically stationary flow whose time average comes with its standard error
+  // (airloads::RotorDiskResult::standard_error). false: still drifting at the step limit.
+  bool converged = false;
+  bool stationary = false;
+  std::string message;  // one line for the log ("steady after 4200 steps", ...)
 };
 
 struct CfdResult {

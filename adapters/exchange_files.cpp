@@ -635,6 +635,42 @@ FileProtocolError::FileProtocolError(FileProtocolFailure failure, std::string fi
                                      std::string reason)
     : CfdError(std::move(file), std::move(reason)), failure_(failure) {}
 
+namespace {
+
+// The standard-error map beside the c_CFD map: "<stem>-cfd-airloads-standard-error.csv".
+std::string standard_error_file(const RotorExchangeFiles& files) {
+  const std::string& c = files.cfd_airloads;
+  return c.substr(0, c.size() - std::string_view(".csv").size()) + "-standard-error.csv";
+}
+
+// The optional standard error of a result's time average (docs/file-adapter.md "result.json"):
+// its numbers into rotor.standard_error; returns its map file ("" when not reported; the map is
+// read with the others).
+std::string read_standard_error(JsonObjectReader& r, airloads::RotorDiskResult& rotor) {
+  std::optional<JsonObjectReader> e =
+      r.optional_object("standard_error", "statistical error of the time average");
+  if (!e) return "";
+  airloads::TimeAverageError& out = rotor.standard_error.emplace();
+  const Range non_negative = Range::at_least(0.0);
+  out.thrust_N = e->required_number("thrust_N", non_negative, "N", "standard error of thrust_N");
+  out.torque_Nm =
+      e->optional_number("torque_Nm", 0.0, non_negative, "N m", "standard error of torque_Nm");
+  out.CT = e->optional_number("CT", 0.0, non_negative, "-", "standard error of CT");
+  out.inflow_ratio_mean = e->optional_number("inflow_ratio_mean", 0.0, non_negative, "-",
+                                             "standard error of inflow_ratio_mean");
+  out.samples = e->optional_number("samples", 0.0, non_negative, "-", "samples averaged");
+  out.autocorrelation_time_samples =
+      e->optional_number("autocorrelation_time_samples", 0.5, Range::at_least(0.5), "samples",
+                         "integrated autocorrelation time of the c_CFD map");
+  out.reliable = e->optional_bool("reliable", true, "the estimate's window fitted the record");
+  const std::string file =
+      relative_file(*e, "airloads_file", "map of the standard error of every c_CFD entry");
+  e->finish();
+  return file;
+}
+
+}  // namespace
+
 RotorExchangeFiles rotor_exchange_files(std::size_t rotor_index, std::string_view rotor_name) {
   const std::string stem = std::to_string(rotor_index) + "-" + sanitized(rotor_name);
   return {stem + "-total-airloads.csv", stem + "-inflow.csv", stem + "-blade-motion.csv",
@@ -730,18 +766,33 @@ void write_result(const fs::path& folder, const CfdRequest& request, const CfdRe
     const RotorExchangeFiles files = rotor_exchange_files(i, name);
     airloads::write_airload_map_csv(folder / files.cfd_airloads, r.airloads, name);
     airloads::write_inflow_map_csv(folder / files.cfd_inflow, r.inflow, name);
-    rotors.push_back(ordered_json{{"name", name},
-                                  {"thrust_N", r.thrust_N},
-                                  {"torque_Nm", r.torque_Nm},
-                                  {"CT", r.CT},
-                                  {"inflow_ratio_mean", r.inflow_ratio_mean},
-                                  {"airloads_file", files.cfd_airloads},
-                                  {"inflow_file", files.cfd_inflow}});
+    ordered_json rotor{{"name", name},
+                       {"thrust_N", r.thrust_N},
+                       {"torque_Nm", r.torque_Nm},
+                       {"CT", r.CT},
+                       {"inflow_ratio_mean", r.inflow_ratio_mean},
+                       {"airloads_file", files.cfd_airloads},
+                       {"inflow_file", files.cfd_inflow}};
+    if (const auto& e = r.standard_error) {
+      const std::string error_file = standard_error_file(files);
+      airloads::write_airload_map_csv(folder / error_file, e->airloads, name);
+      rotor["standard_error"] =
+          ordered_json{{"thrust_N", e->thrust_N},
+                       {"torque_Nm", e->torque_Nm},
+                       {"CT", e->CT},
+                       {"inflow_ratio_mean", e->inflow_ratio_mean},
+                       {"samples", e->samples},
+                       {"autocorrelation_time_samples", e->autocorrelation_time_samples},
+                       {"reliable", e->reliable},
+                       {"airloads_file", error_file}};
+    }
+    rotors.push_back(std::move(rotor));
   }
   const CfdDiagnostics& d = result.diagnostics;
   ordered_json diagnostics{{"steps", d.steps},
                            {"residual", d.residual},
                            {"converged", d.converged},
+                           {"stationary", d.stationary},
                            {"wall_time_s", d.wall_time_s}};
   if (!d.message.empty()) diagnostics["message"] = d.message;
   const ordered_json document{{"format", result_format},
@@ -776,6 +827,7 @@ CfdResult read_result(const fs::path& folder, const CfdRequest& request) {
 
   CfdResult result;
   std::vector<std::pair<std::string, std::string>> map_files;  // airloads, inflow per rotor
+  std::vector<std::string> error_files;  // standard-error map per rotor ("" if not reported)
   try {
     const JsonReadContext context{path.string(), nullptr,
                                   &airloads::throw_input_error<airloads::JsonInputError>};
@@ -800,6 +852,7 @@ CfdResult read_result(const fs::path& folder, const CfdRequest& request) {
           r.required_number("inflow_ratio_mean", Range::any(), "-", "mean inflow ratio");
       map_files.emplace_back(relative_file(r, "airloads_file", "c_CFD map file"),
                              relative_file(r, "inflow_file", "inflow map file"));
+      error_files.emplace_back(read_standard_error(r, rotor));
       r.finish();
       result.rotors.push_back(std::move(rotor));
     }
@@ -809,6 +862,8 @@ CfdResult read_result(const fs::path& folder, const CfdRequest& request) {
     result.diagnostics.residual =
         d.required_number("residual", Range::at_least(0.0), "-", "steady-state measure");
     result.diagnostics.converged = d.required_bool("converged", "reached its tolerance");
+    result.diagnostics.stationary =
+        d.optional_bool("stationary", false, "an unsteady, statistically stationary time average");
     result.diagnostics.wall_time_s =
         d.optional_number("wall_time_s", 0.0, Range::at_least(0.0), "s", "run time");
     result.diagnostics.message = d.maybe_string("message", "one line for the log").value_or("");
@@ -831,6 +886,12 @@ CfdResult read_result(const fs::path& folder, const CfdRequest& request) {
             folder / map_files[i].second, state.grid, name, "the inflow map",
             [](const fs::path& p) { return airloads::read_inflow_map_csv(p); })
             .map;
+    if (!error_files[i].empty())
+      result.rotors[i].standard_error->airloads =
+          read_result_map<airloads::AirloadMapFile>(
+              folder / error_files[i], state.grid, name, "the standard-error map of c_CFD",
+              [](const fs::path& p) { return airloads::read_airload_map_csv(p); })
+              .map;
   }
   check_result(request, result, path.string());
   return result;

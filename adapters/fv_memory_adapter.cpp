@@ -73,6 +73,14 @@ CfdResult FvMemoryAdapter::run(const CfdRequest& request, const CfdProgressCallb
   }
   CfdResult result;
   result.rotors = std::move(run.rotors);
+  // The FV solver is steady: its result has no sampling error, so the standard error is zero
+  // (the iteration error is what the residual tolerance bounds, reported as the residual).
+  for (airloads::RotorDiskResult& r : result.rotors) {
+    airloads::TimeAverageError zero;
+    zero.airloads = airloads::AirloadMap::zeros(r.airloads.grid);
+    zero.samples = 1.0;
+    r.standard_error = std::move(zero);
+  }
   result.diagnostics.steps = run.steps;
   result.diagnostics.residual = run.residual;
   result.diagnostics.converged = run.converged;

@@ -86,6 +86,7 @@ CfdResult LbmMemoryAdapter::run(const CfdRequest& request, const CfdProgressCall
   result.diagnostics.steps = run.steps;
   result.diagnostics.residual = run.steady_measure;
   result.diagnostics.converged = run.converged;
+  result.diagnostics.stationary = run.stationary;
   result.diagnostics.message = note + run.message;
   check_result(request, result, lbm_source);
   if (!request.work_dir.empty()) {

@@ -116,6 +116,15 @@ void validate(const RotorDiskResult& result, const DiskGrid& request_grid,
                                     {"CT", result.CT},
                                     {"inflow_ratio_mean", result.inflow_ratio_mean}})
     require_finite_number(value, name, source);
+  if (const auto& e = result.standard_error) {
+    require_map_on(e->airloads.grid, request_grid, "standard_error.airloads", source);
+    e->airloads.validate();
+    for (const auto& [name, value] : {std::pair{"standard_error.thrust_N", e->thrust_N},
+                                      {"standard_error.torque_Nm", e->torque_Nm},
+                                      {"standard_error.CT", e->CT},
+                                      {"standard_error.inflow_ratio_mean", e->inflow_ratio_mean}})
+      require_finite_number(value, name, source);
+  }
 }
 
 }  // namespace rotorcouple::airloads

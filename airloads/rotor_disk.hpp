@@ -9,6 +9,7 @@
 
 #include <Eigen/Core>
 #include <map>
+#include <optional>
 #include <string>
 #include <string_view>
 
@@ -93,6 +94,24 @@ struct RotorDiskState {
   double tip_speed_m_s() const { return omega_rad_s * geometry.radius_m; }
 };
 
+// The statistical error of a time-averaged CFD result (docs/coupler.md §2.1): the standard
+// error of the mean over the averaging window of an unsteady, statistically stationary flow
+// (solvers/lbm/time_average_error.hpp for the estimator). A steady solver reports zeros: its
+// result has no sampling error (its iteration error is what its residual tolerance bounds).
+struct TimeAverageError {
+  AirloadMap airloads;  // standard error of every entry of c_CFD (M^2 c_n, M^2 c_c, M^2 c_m)
+  double thrust_N = 0.0;
+  double torque_Nm = 0.0;
+  double CT = 0.0;
+  double inflow_ratio_mean = 0.0;
+  // Of the averaged series: samples in the average and the integrated autocorrelation time of
+  // the c_CFD map in those samples (0.5: uncorrelated); reliable = false when the estimator's
+  // window did not fit the record (the errors are then lower bounds).
+  double samples = 0.0;
+  double autocorrelation_time_samples = 0.5;
+  bool reliable = true;
+};
+
 // What the CFD returns for one rotor.
 struct RotorDiskResult {
   AirloadMap airloads;  // c_CFD on the request's grid
@@ -101,6 +120,8 @@ struct RotorDiskResult {
   double torque_Nm = 0.0;          // absorbed by the rotor (> 0 in normal operation)
   double CT = 0.0;                 // thrust_N / (rho A (Omega R)^2)
   double inflow_ratio_mean = 0.0;  // area-weighted mean of lambda over the loaded annulus
+  // Absent: the CFD did not say (an external code that does not report it).
+  std::optional<TimeAverageError> standard_error;
 };
 
 // Throw AirloadsInputError naming `source` (a file or "memory adapter") and the offending member

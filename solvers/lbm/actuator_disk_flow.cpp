@@ -77,6 +77,14 @@ void validate(const DiskFlowSettings& s) {
   if (!(s.load_relaxation > 0.0 && s.load_relaxation <= 1.0))
     bad_setting("load_relaxation", round_trip_text(s.load_relaxation), "0 < relaxation <= 1");
   if (s.threads < 0) bad_setting("threads", std::to_string(s.threads), ">= 0 (0: default)");
+  if (s.stationary_min_windows < 2)
+    bad_setting("stationary_min_windows", std::to_string(s.stationary_min_windows), ">= 2 windows");
+  if (!(s.error_field_weights.minCoeff() >= 0.0) || !(s.error_field_weights.maxCoeff() > 0.0))
+    bad_setting("error_field_weights",
+                round_trip_text(s.error_field_weights(0)) + ", " +
+                    round_trip_text(s.error_field_weights(1)) + ", " +
+                    round_trip_text(s.error_field_weights(2)),
+                "weights >= 0, not all zero");
   if (s.progress_interval_steps < 1)
     bad_setting("progress_interval_steps", std::to_string(s.progress_interval_steps), ">= 1");
 }
@@ -380,6 +388,69 @@ struct RotorRun {
   std::vector<Eigen::Vector3d> air;  // sampled air velocity at the grid points
 };
 
+// Packed sample of one rotor: [M2cn; M2cc; M2cm; lambda; thrust; torque; mean lambda].
+constexpr Eigen::Index packed_scalars = 3;
+
+// Weights of the packed entries in the c_CFD map's trace autocovariance: the three fields by
+// `field`, the inflow map and the scalars not at all (they get their own estimates).
+Eigen::VectorXd packed_map_weights(Eigen::Index m, const Eigen::Vector3d& field) {
+  Eigen::VectorXd w = Eigen::VectorXd::Zero(4 * m + packed_scalars);
+  for (int f = 0; f < 3; ++f)
+    w.segment(f * m, m).setConstant(field(f));
+  return w;
+}
+
+// Standard error of packed entry i alone (its own autocorrelation time).
+double entry_standard_error(const std::deque<Eigen::VectorXd>& samples, Eigen::Index i) {
+  std::deque<Eigen::VectorXd> series;
+  for (const Eigen::VectorXd& s : samples)
+    series.push_back(Eigen::VectorXd::Constant(1, s(i)));
+  return mean_with_error(series).standard_error(0);
+}
+
+// Largest standard error of the mean of the record's quantities relative to max(|mean|, scale).
+double relative_error(const BlockedSeries& series, const Eigen::VectorXd& scales) {
+  const MeanWithError e = series.statistics();
+  if (e.samples < 4) return std::numeric_limits<double>::infinity();
+  double worst = 0.0;
+  for (Eigen::Index i = 0; i < e.mean.size(); ++i)
+    worst = std::max(worst, e.standard_error(i) / std::max(std::abs(e.mean(i)), scales(i)));
+  return worst;
+}
+
+// The time average of one rotor's packed samples and its standard error.
+struct PackedAverage {
+  Eigen::VectorXd mean;
+  airloads::TimeAverageError error;
+};
+
+PackedAverage packed_average(const std::deque<Eigen::VectorXd>& samples, std::size_t block_length,
+                             const airloads::DiskGrid& grid, const Eigen::Vector3d& field) {
+  const auto m = static_cast<Eigen::Index>(grid.size());
+  const auto nr = static_cast<Eigen::Index>(grid.n_r());
+  const auto np = static_cast<Eigen::Index>(grid.n_psi());
+  const MeanWithError all = mean_with_error(samples, packed_map_weights(m, field));
+  PackedAverage out;
+  out.mean = all.mean;
+  airloads::TimeAverageError& e = out.error;
+  e.airloads = airloads::AirloadMap::zeros(grid);
+  // Fewer than 4 samples give infinite errors; a map needs finite numbers: report the scatter-
+  // free case as unreliable zeros instead (the caller's record is too short to say more).
+  const bool known = samples.size() >= 4;
+  if (known) {
+    e.airloads.M2cn = all.standard_error.segment(0, m).reshaped(nr, np).array();
+    e.airloads.M2cc = all.standard_error.segment(m, m).reshaped(nr, np).array();
+    e.airloads.M2cm = all.standard_error.segment(2 * m, m).reshaped(nr, np).array();
+    e.thrust_N = entry_standard_error(samples, 4 * m);
+    e.torque_Nm = entry_standard_error(samples, 4 * m + 1);
+    e.inflow_ratio_mean = entry_standard_error(samples, 4 * m + 2);
+  }
+  e.samples = static_cast<double>(samples.size() * block_length);
+  e.autocorrelation_time_samples = all.tau.tau_int * static_cast<double>(block_length);
+  e.reliable = known && all.tau.reliable;
+  return out;
+}
+
 }  // namespace
 
 DiskFlowRun ActuatorDiskFlow::run(const std::vector<airloads::RotorDiskState>& rotors,
@@ -583,6 +654,15 @@ DiskFlowRun ActuatorDiskFlow::run(const std::vector<airloads::RotorDiskState>& r
   // Time averages of the returned maps over the same window, per rotor packed as
   // [M2cn; M2cc; M2cm; lambda; thrust; torque].
   std::vector<MovingWindow> averages(rotors.size(), MovingWindow(window_samples));
+  // The record a stationary (unsteady) flow is averaged over: every sample since the run (or
+  // its ramp) started, as block means, minus the older halves dropped while it still drifted.
+  std::vector<BlockedSeries> record(rotors.size(), BlockedSeries(128));
+  BlockedSeries record_q(128);  // the detector's quantities, blocked alike
+  auto drop_record_half = [&] {
+    record_q.drop_older_half();
+    for (BlockedSeries& b : record)
+      b.drop_older_half();
+  };
   MovingWindow body_forces(window_samples);  // [F_x, F_y, F_z] of every body, lattice units
   auto sample_body_forces = [&] {
     Eigen::VectorXd f(3 * static_cast<Eigen::Index>(body_ids_.size()));
@@ -630,6 +710,7 @@ DiskFlowRun ActuatorDiskFlow::run(const std::vector<airloads::RotorDiskState>& r
   const double cells = static_cast<double>(solver_->grid().size().cells());
   std::int64_t steps = 0;
   bool converged = false;
+  bool stationary = false;
   bool ramp_done = ramp_steps <= 0;
   double measure = std::numeric_limits<double>::infinity();
   std::int64_t next_progress = settings_.progress_interval_steps;
@@ -655,6 +736,9 @@ DiskFlowRun ActuatorDiskFlow::run(const std::vector<airloads::RotorDiskState>& r
       eta.clear();
       for (auto& a : averages)
         a.clear();
+      for (BlockedSeries& b : record)
+        b.clear();
+      record_q.clear();
       body_forces.clear();
     }
     if (sample_now) {
@@ -667,21 +751,36 @@ DiskFlowRun ActuatorDiskFlow::run(const std::vector<airloads::RotorDiskState>& r
         q(static_cast<Eigen::Index>(2 * n)) = t.thrust_N;
         q(static_cast<Eigen::Index>(2 * n + 1)) = lambda_mean;
         const Eigen::Index m = static_cast<Eigen::Index>(r.state->grid.size());
-        Eigen::VectorXd packed(4 * m + 2);
+        Eigen::VectorXd packed(4 * m + packed_scalars);
         packed.segment(0, m) = r.airloads.M2cn.reshaped();
         packed.segment(m, m) = r.airloads.M2cc.reshaped();
         packed.segment(2 * m, m) = r.airloads.M2cm.reshaped();
         packed.segment(3 * m, m) = r.inflow.inflow_ratio.reshaped();
         packed(4 * m) = t.thrust_N;
         packed(4 * m + 1) = t.torque_Nm;
+        packed(4 * m + 2) = lambda_mean;
         averages[n].push(packed);
+        record[n].push(packed);
       }
       sample_body_forces();
       detector.add(q);
+      record_q.push(q);
       measure = detector.measure();
       if (ramp_done) eta.add(static_cast<double>(steps), measure);
       if (ramp_done && detector.steady()) {
         converged = true;
+        break;
+      }
+      // Not steady: an unsteady wake. Forget the older half of a record that still drifts; stop
+      // once a long stationary record knows its mean to the tolerance.
+      const DriftTest drift = drift_test(record_q, scales, settings_.steady_tolerance);
+      if (record_q.samples() >= 2 * window_samples && !drift.stationary) drop_record_half();
+      if (ramp_done && drift.stationary &&
+          record_q.samples() >=
+              static_cast<std::size_t>(settings_.stationary_min_windows) * window_samples &&
+          relative_error(record_q, scales) < settings_.steady_tolerance) {
+        converged = true;
+        stationary = true;
         break;
       }
     }
@@ -713,6 +812,14 @@ DiskFlowRun ActuatorDiskFlow::run(const std::vector<airloads::RotorDiskState>& r
   // The periodic divergence checks left the last few steps unchecked.
   solver_->check_divergence();
 
+  // At the step limit a flow that is not steady but shows no drift beyond its statistical error
+  // is a valid time average (its error says how good), not a failure.
+  const DriftTest final_drift = drift_test(record_q, scales, settings_.steady_tolerance);
+  if (!converged && ramp_done && final_drift.stationary) {
+    converged = true;
+    stationary = true;
+  }
+
   // Time-averaged results over the last window (what was sampled of it if the run stopped
   // before a full window).
   for (std::size_t n = 0; n < rotors.size(); ++n) {
@@ -723,12 +830,19 @@ DiskFlowRun ActuatorDiskFlow::run(const std::vector<airloads::RotorDiskState>& r
       sample_disk(n);
       const airloads::DiskTotals t = airloads::integrate(r.evaluated, st.geometry.radius_m);
       const Eigen::Index m = static_cast<Eigen::Index>(st.grid.size());
-      Eigen::VectorXd packed(4 * m + 2);
+      Eigen::VectorXd packed(4 * m + packed_scalars);
       packed << r.airloads.M2cn.reshaped(), r.airloads.M2cc.reshaped(), r.airloads.M2cm.reshaped(),
-          r.inflow.inflow_ratio.reshaped(), t.thrust_N, t.torque_Nm;
+          r.inflow.inflow_ratio.reshaped(), t.thrust_N, t.torque_Nm,
+          airloads::disk_integral(st.grid, r.inflow.inflow_ratio) / r.annulus_R2;
       averages[n].push(packed);
     }
-    const Eigen::VectorXd mean = averages[n].mean();
+    // Steady: the last window; stationary: the whole stationary record (its complete blocks).
+    const PackedAverage average =
+        stationary
+            ? packed_average(record[n].blocks(), record[n].block_length(), st.grid,
+                             settings_.error_field_weights)
+            : packed_average(averages[n].samples(), 1, st.grid, settings_.error_field_weights);
+    const Eigen::VectorXd& mean = average.mean;
     const auto nr = static_cast<Eigen::Index>(st.grid.n_r());
     const auto np = static_cast<Eigen::Index>(st.grid.n_psi());
     const Eigen::Index m = nr * np;
@@ -745,6 +859,8 @@ DiskFlowRun ActuatorDiskFlow::run(const std::vector<airloads::RotorDiskState>& r
     out.CT = out.thrust_N / (atm.density_kg_m3 * r.area_m2 * tip * tip);
     out.inflow_ratio_mean =
         airloads::disk_integral(st.grid, out.inflow.inflow_ratio) / r.annulus_R2;
+    out.standard_error = average.error;
+    out.standard_error->CT = average.error.thrust_N / (atm.density_kg_m3 * r.area_m2 * tip * tip);
     result.rotors.push_back(std::move(out));
     last_loads_[n] = r.applied;
   }
@@ -758,13 +874,27 @@ DiskFlowRun ActuatorDiskFlow::run(const std::vector<airloads::RotorDiskState>& r
   }
   result.steps = steps;
   result.converged = converged;
+  result.stationary = stationary;
+  result.averaging_steps =
+      settings_.sample_interval_steps *
+      static_cast<std::int64_t>(stationary ? record_q.samples() : averages.front().size());
   result.steady_measure = measure;
   result.wall_time_s = std::chrono::duration<double>(clock::now() - start).count();
   result.mlups = result.wall_time_s > 0.0
                      ? cells * static_cast<double>(steps) / result.wall_time_s / 1e6
                      : 0.0;
   std::ostringstream msg;
-  if (converged) {
+  if (stationary) {
+    const airloads::TimeAverageError& e = *result.rotors.front().standard_error;
+    msg << "statistically stationary after " << steps << " steps"
+        << (steps >= settings_.max_steps ? " (step limit max_steps reached)" : "")
+        << ", not steady: disk thrust and mean inflow vary by " << measure << " (tolerance "
+        << settings_.steady_tolerance << "); averaged over the last " << result.averaging_steps
+        << " steps, no drift beyond " << final_drift.worst_ratio
+        << " of its allowance; standard error of the mean thrust "
+        << e.thrust_N / std::max(std::abs(result.rotors.front().thrust_N), 1e-300)
+        << " (relative), autocorrelation time " << e.autocorrelation_time_samples << " samples";
+  } else if (converged) {
     msg << "steady after " << steps << " steps: disk thrust and mean inflow vary by " << measure
         << " (std/|mean| over " << window_samples << " samples of "
         << settings_.sample_interval_steps << " steps) < tolerance " << settings_.steady_tolerance;
@@ -773,7 +903,11 @@ DiskFlowRun ActuatorDiskFlow::run(const std::vector<airloads::RotorDiskState>& r
         << " reached; steady-state measure " << measure << " (tolerance "
         << settings_.steady_tolerance << ")"
         << (std::isfinite(measure) ? "" : ", the averaging window was never full")
-        << ". Results are the average of the last " << averages.front().size() << " samples";
+        << ". Results are the average of the last " << averages.front().size() << " samples"
+        << (final_drift.enough_samples
+                ? "; the record still drifts (" + round_trip_text(final_drift.worst_ratio) +
+                      " of the drift its statistical error allows)"
+                : "");
   }
   result.message = msg.str();
   return result;

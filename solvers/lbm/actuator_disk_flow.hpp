@@ -26,6 +26,7 @@
 #include "solvers/lbm/shapes.hpp"
 #include "solvers/lbm/solver.hpp"
 #include "solvers/lbm/steady_state.hpp"
+#include "solvers/lbm/time_average_error.hpp"
 #include "solvers/lbm/units.hpp"
 
 namespace rotorcouple::lbm {
@@ -89,10 +90,22 @@ struct DiskFlowSettings {
   double kernel_width_cells = 0.75;
   int sponge_cells = 0;  // 0: auto, max(16, cells_per_radius / 2) (SpongeLayer defaults)
   double sponge_strength = 0.2;
-  double steady_tolerance = 1e-4;       // std / |mean| of every disk quantity over the window
-  int steady_window_steps = 0;          // 0: auto, the time the air at u_ref needs for 2 R
-  int sample_interval_steps = 10;       // disk quantities sampled (and averaged) every this many
-  std::int64_t max_steps = 100000;      // per run(); reaching it gives converged = false
+  double steady_tolerance = 1e-4;  // std / |mean| of every disk quantity over the window
+  int steady_window_steps = 0;     // 0: auto, the time the air at u_ref needs for 2 R
+  int sample_interval_steps = 10;  // disk quantities sampled (and averaged) every this many
+  // Per run(). Reaching it gives converged = false unless the flow is statistically stationary
+  // (no drift beyond the statistical error over the averaging record): then the run returns the
+  // time average of that record with its standard error, converged and marked stationary.
+  std::int64_t max_steps = 100000;
+  // A flow that is not steady after this many windows (an unsteady wake whose scatter stays
+  // above the tolerance) stops as soon as it is stationary and the standard error of the mean of
+  // every disk quantity is below steady_tolerance x |mean|: its time average is then known to
+  // the tolerance (docs/lbm.md "Statistical error of the time average").
+  int stationary_min_windows = 4;
+  // Weights of M^2 c_n, M^2 c_c, M^2 c_m in the trace autocovariance of the c_CFD map whose
+  // autocorrelation time sets the map's standard error: those of the coupler's airload norm
+  // (coupler::coupling_airload_weights), so that the error estimate is the one its norm needs.
+  Eigen::Vector3d error_field_weights{1.0, 20.0, 25.0};
   int load_update_interval_steps = 10;  // blade-element mode: loads recomputed every ...
   double load_relaxation = 0.3;         // ... with under-relaxation p <- p + a (p_new - p)
   // Loads ramp up linearly over this many steps when a run starts from a fresh field (step 0)
@@ -124,9 +137,16 @@ struct DiskFlowProgress {
 };
 
 struct DiskFlowRun {
-  std::vector<airloads::RotorDiskResult> rotors;  // time-averaged over the last window
-  std::int64_t steps = 0;                         // taken in this run
+  // Time-averaged over the last window (steady) or over the stationary record (stationary),
+  // each with its standard error (RotorDiskResult::standard_error).
+  std::vector<airloads::RotorDiskResult> rotors;
+  std::int64_t steps = 0;  // taken in this run
+  // A valid time average: steady (the window's scatter and drift below the tolerance) or
+  // statistically stationary (stationary = true: unsteady, but no drift beyond the statistical
+  // error; the standard errors say how well the mean is known).
   bool converged = false;
+  bool stationary = false;
+  std::int64_t averaging_steps = 0;  // length of the record the results average
   double steady_measure = 0.0;
   double wall_time_s = 0.0;
   double mlups = 0.0;   // lattice cell updates per second over the run, in millions

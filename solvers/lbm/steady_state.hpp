@@ -32,6 +32,7 @@ class MovingWindow {
   // Mean of the newer half minus mean of the older half (n/2 samples each; the middle sample
   // of an odd count is left out): a drift that the standard deviation alone would miss.
   Eigen::VectorXd half_difference() const;  // empty vector below 2 samples
+  const std::deque<Eigen::VectorXd>& samples() const { return samples_; }  // oldest first
 
  private:
   std::size_t capacity_;
