@@ -1091,6 +1091,9 @@ CouplingSettings read_coupling(std::optional<JsonObjectReader> in) {
     s.airload_relative_tolerance = tolerance->optional_number(
         "airload_relative", 1e-3, Range::open(0.0, 1.0), "-",
         "norm of (c_CFD - c_total) over the norm of c_CFD on the airload map");
+    s.noise_factor = tolerance->optional_number(
+        "noise_factor", 2.0, Range::closed(1.0, 10.0), "-",
+        "the airload tolerance is at least this many times the CFD's relative standard error");
     tolerance->finish();
   }
   in->finish();

@@ -380,6 +380,9 @@ struct CouplingSettings {
   AccelerationSettings acceleration;
   double controls_tolerance_rad = 0.0;       // converged when no control changes more than this
   double airload_relative_tolerance = 1e-3;  // and |c_CFD - c_total| / |c_CFD| is below this
+  // ... or below noise_factor x the relative standard error of c_CFD's time average, when that
+  // is larger (docs/coupler.md §2.1: the residual of a noisy fixed point cannot fall below it).
+  double noise_factor = 2.0;
 };
 
 struct OutputSettings {

@@ -1,5 +1,6 @@
 #include "coupler/convergence.hpp"
 
+#include <cmath>
 #include <limits>
 
 namespace rotorcouple::coupler {
@@ -11,7 +12,7 @@ double relative(double residual, double reference) {
 }  // namespace
 
 MeasureResult ControlsChangeMeasure::measure(const CycleMeasurements& m) const {
-  MeasureResult r{"controls", m.max_control_change_rad, tolerance_rad_, false};
+  MeasureResult r{"controls", m.max_control_change_rad, tolerance_rad_, false, tolerance_rad_};
   if (!m.has_previous_controls) {
     r.value = std::numeric_limits<double>::infinity();
     return r;
@@ -22,13 +23,21 @@ MeasureResult ControlsChangeMeasure::measure(const CycleMeasurements& m) const {
 
 MeasureResult RelativeAirloadMeasure::measure(const CycleMeasurements& m) const {
   MeasureResult r{"airloads", relative(m.airload_residual_norm, m.airload_cfd_norm), tolerance_,
-                  false};
-  r.met = r.value <= tolerance_;
+                  false, tolerance_};
+  if (std::isfinite(m.airload_noise_norm) && m.airload_cfd_norm > 0.0) {
+    r.noise = m.airload_noise_norm / m.airload_cfd_norm;
+    if (noise_factor_ * r.noise > tolerance_) {
+      r.tolerance = noise_factor_ * r.noise;
+      r.noise_limited = true;
+    }
+  }
+  r.met = r.value <= r.tolerance;
   return r;
 }
 
 MeasureResult RelativeInflowMeasure::measure(const CycleMeasurements& m) const {
-  MeasureResult r{"inflow", relative(m.inflow_residual_norm, m.inflow_cfd_norm), tolerance_, false};
+  MeasureResult r{"inflow", relative(m.inflow_residual_norm, m.inflow_cfd_norm), tolerance_, false,
+                  tolerance_};
   r.met = r.value <= tolerance_;
   return r;
 }
@@ -39,8 +48,8 @@ ConvergenceCriteria::ConvergenceCriteria(const CouplingSettings& settings) {
     measures_.push_back(
         std::make_unique<RelativeInflowMeasure>(settings.airload_relative_tolerance));
   else
-    measures_.push_back(
-        std::make_unique<RelativeAirloadMeasure>(settings.airload_relative_tolerance));
+    measures_.push_back(std::make_unique<RelativeAirloadMeasure>(
+        settings.airload_relative_tolerance, settings.noise_factor));
 }
 
 ConvergenceCriteria::ConvergenceCriteria(std::vector<std::unique_ptr<ConvergenceMeasure>> measures)

@@ -5,6 +5,7 @@
 // so that the iteration table can show them all. Reaching the cycle limit is never convergence:
 // the loop stops there and reports "not converged".
 
+#include <limits>
 #include <memory>
 #include <string>
 #include <string_view>
@@ -25,6 +26,10 @@ struct CycleMeasurements {
   // residual c_CFD − c_total and of c_CFD.
   double airload_residual_norm = 0.0;
   double airload_cfd_norm = 0.0;
+  // The same norm of the standard error of c_CFD's time average (sqrt of the sum over rotors of
+  // |SE map|^2): the expected norm of c_CFD's sampling error. NaN when a rotor's CFD did not
+  // report it.
+  double airload_noise_norm = std::numeric_limits<double>::quiet_NaN();
   // Inflow coupling: disk L2 norms of λ_CFD − λ_used (the map the comprehensive model used in
   // this cycle) and of λ_CFD.
   double inflow_residual_norm = 0.0;
@@ -34,8 +39,13 @@ struct CycleMeasurements {
 struct MeasureResult {
   std::string name;  // "controls", "airloads", "inflow"
   double value = 0.0;
-  double tolerance = 0.0;
+  double tolerance = 0.0;  // what value was compared with (the noise floor if that is larger)
   bool met = false;
+  // Airloads: the case's tolerance, the CFD's relative noise (NaN: not reported) and whether
+  // the noise floor replaced the tolerance. Other measures: tolerance_requested = tolerance.
+  double tolerance_requested = 0.0;
+  double noise = std::numeric_limits<double>::quiet_NaN();
+  bool noise_limited = false;
 };
 
 class ConvergenceMeasure {
@@ -54,15 +64,23 @@ class ControlsChangeMeasure final : public ConvergenceMeasure {
   double tolerance_rad_;
 };
 
-// ‖c_CFD − c_total‖ / ‖c_CFD‖ <= tolerance (relative, so it means the same for any rotor size
-// and tip Mach number; a zero c_CFD counts as met only when the residual is zero too).
+// ‖c_CFD − c_total‖ / ‖c_CFD‖ <= max(tolerance, k ν) (relative, so it means the same for any
+// rotor size and tip Mach number; a zero c_CFD counts as met only when the residual is zero
+// too). ν = ‖SE(c_CFD)‖ / ‖c_CFD‖ is the relative standard error of the CFD's time average and
+// k = noise_factor (2): at the fixed point of a loop fed by a noisy c_CFD the residual is about
+// the difference of two cycles' independent sampling errors, of expected norm √2 ν, so a
+// tolerance below that could be met only by chance; k = 2 leaves room for the estimate's own
+// error (docs/coupler.md §2.1). A tolerance above k ν is unchanged. Like preCICE's relative
+// convergence measure (src/cplscheme/impl/RelativeConvergenceMeasure), with the floor added.
 class RelativeAirloadMeasure final : public ConvergenceMeasure {
  public:
-  explicit RelativeAirloadMeasure(double tolerance) : tolerance_(tolerance) {}
+  explicit RelativeAirloadMeasure(double tolerance, double noise_factor = 2.0)
+      : tolerance_(tolerance), noise_factor_(noise_factor) {}
   MeasureResult measure(const CycleMeasurements& m) const override;
 
  private:
   double tolerance_;
+  double noise_factor_;
 };
 
 // ‖λ_CFD − λ_used‖ / ‖λ_CFD‖ <= tolerance: the inflow-coupling counterpart of the airload

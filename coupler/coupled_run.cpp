@@ -321,6 +321,7 @@ CoupledRunResult run_coupled(const Case& c, adapters::CfdAdapter& cfd,
     record.cfd_steps = cfd_result.diagnostics.steps;
     record.cfd_residual = cfd_result.diagnostics.residual;
     record.cfd_converged = cfd_result.diagnostics.converged;
+    record.cfd_stationary = cfd_result.diagnostics.stationary;
     record.cfd_message = cfd_result.diagnostics.message;
 
     // 3. Residuals and convergence.
@@ -333,6 +334,7 @@ CoupledRunResult run_coupled(const Case& c, adapters::CfdAdapter& cfd,
     std::vector<airloads::AirloadMap> residuals;
     std::vector<RotorMaps> maps;
     double r2 = 0.0, c2 = 0.0, lr2 = 0.0, lc2 = 0.0;
+    double noise2 = 0.0;  // NaN once a rotor's CFD reports no standard error
     for (std::size_t i = 0; i < c.rotors.size(); ++i) {
       const std::string& name = c.rotors[i].geometry.name;
       const comprehensive::RotorSolution& s = trimmed.rotors[i];
@@ -363,6 +365,15 @@ CoupledRunResult run_coupled(const Case& c, adapters::CfdAdapter& cfd,
       rr.airload_residual_relative = rr.airload_cfd_l2 > 0.0
                                          ? rr.airload_residual_l2 / rr.airload_cfd_l2
                                          : std::numeric_limits<double>::infinity();
+      // The sampling error of c_CFD in the same norm (convergence.hpp: the noise floor).
+      if (d.standard_error) {
+        const double noise = airloads::l2_norm(d.standard_error->airloads, weights);
+        rr.cfd_airload_noise_relative = rr.airload_cfd_l2 > 0.0 ? noise / rr.airload_cfd_l2 : 0.0;
+        rr.cfd_CT_standard_error = d.standard_error->CT;
+        noise2 += noise * noise;
+      } else {
+        noise2 = std::numeric_limits<double>::quiet_NaN();
+      }
       const double inflow_residual = airloads::l2_norm(d.inflow - inflow_used);
       const double inflow_norm = airloads::l2_norm(d.inflow);
       rr.inflow_residual_relative = inflow_norm > 0.0 ? inflow_residual / inflow_norm
@@ -378,6 +389,7 @@ CoupledRunResult run_coupled(const Case& c, adapters::CfdAdapter& cfd,
     }
     m.airload_residual_norm = std::sqrt(r2);
     m.airload_cfd_norm = std::sqrt(c2);
+    m.airload_noise_norm = std::sqrt(noise2);
     m.inflow_residual_norm = std::sqrt(lr2);
     m.inflow_cfd_norm = std::sqrt(lc2);
     const ConvergenceVerdict verdict = criteria.check(m);

@@ -52,6 +52,8 @@ nlohmann::json rotor_json(const RotorCycleRecord& r) {
                    {"cfd_airload_l2", r.airload_cfd_l2},
                    {"airload_relative", number_or_null(r.airload_residual_relative)},
                    {"inflow_relative", number_or_null(r.inflow_residual_relative)}};
+  j["cfd"]["airload_noise_relative"] = number_or_null(r.cfd_airload_noise_relative);
+  j["cfd"]["CT_standard_error"] = number_or_null(r.cfd_CT_standard_error);
   return j;
 }
 
@@ -78,6 +80,10 @@ RotorCycleRecord rotor_from_json(const nlohmann::json& j) {
   r.cfd_thrust_N = cfd.at("thrust_N").get<double>();
   r.cfd_torque_Nm = cfd.at("torque_Nm").get<double>();
   r.cfd_inflow_ratio_mean = cfd.at("inflow_ratio_mean").get<double>();
+  // Histories written before the CFD reported its statistical error have none: NaN.
+  r.cfd_airload_noise_relative =
+      number_from_json(cfd.value("airload_noise_relative", nlohmann::json()));
+  r.cfd_CT_standard_error = number_from_json(cfd.value("CT_standard_error", nlohmann::json()));
   // Histories written before the exchange-grid integrals were recorded have none: NaN.
   if (const auto e = j.find("exchange_grid"); e != j.end()) {
     r.exchange_total_CT = number_from_json(e->at("CT_total"));
@@ -137,17 +143,18 @@ nlohmann::json to_json(const CycleRecord& r) {
     measures.push_back({{"name", m.name},
                         {"value", number_or_null(m.value)},
                         {"tolerance", m.tolerance},
-                        {"met", m.met}});
+                        {"met", m.met},
+                        {"tolerance_requested", m.tolerance_requested},
+                        {"noise", number_or_null(m.noise)},
+                        {"noise_limited", m.noise_limited}});
   j["measures"] = measures;
   j["trim"] = {{"converged", r.trim_converged},
                {"iterations", r.trim_iterations},
                {"model_evaluations", r.trim_evaluations},
                {"wall_time_s", r.trim_wall_s}};
-  j["cfd"] = {{"steps", r.cfd_steps},
-              {"residual", number_or_null(r.cfd_residual)},
-              {"converged", r.cfd_converged},
-              {"wall_time_s", r.cfd_wall_s},
-              {"message", r.cfd_message}};
+  j["cfd"] = {{"steps", r.cfd_steps},         {"residual", number_or_null(r.cfd_residual)},
+              {"converged", r.cfd_converged}, {"stationary", r.cfd_stationary},
+              {"wall_time_s", r.cfd_wall_s},  {"message", r.cfd_message}};
   j["acceleration"] = {{"method", r.acceleration},
                        {"relaxation", number_or_null(r.relaxation)},
                        {"columns", r.acceleration_columns}};
@@ -163,10 +170,15 @@ CycleRecord cycle_record_from_json(const nlohmann::json& j) {
   r.disk_angle_rad = j.at("disk_angle_rad").get<double>();
   for (const auto& rotor : j.at("rotors"))
     r.rotors.push_back(rotor_from_json(rotor));
-  for (const auto& m : j.at("measures"))
-    r.measures.push_back({m.at("name").get<std::string>(),
-                          number_from_json(m.at("value"), std::numeric_limits<double>::infinity()),
-                          m.at("tolerance").get<double>(), m.at("met").get<bool>()});
+  for (const auto& m : j.at("measures")) {
+    // Histories written before the noise floor existed: the tolerance was the requested one.
+    const double tolerance = m.at("tolerance").get<double>();
+    r.measures.push_back(
+        {m.at("name").get<std::string>(),
+         number_from_json(m.at("value"), std::numeric_limits<double>::infinity()), tolerance,
+         m.at("met").get<bool>(), m.value("tolerance_requested", tolerance),
+         number_from_json(m.value("noise", nlohmann::json())), m.value("noise_limited", false)});
+  }
   const auto& trim = j.at("trim");
   r.trim_converged = trim.at("converged").get<bool>();
   r.trim_iterations = trim.at("iterations").get<int>();
@@ -176,6 +188,7 @@ CycleRecord cycle_record_from_json(const nlohmann::json& j) {
   r.cfd_steps = cfd.at("steps").get<std::int64_t>();
   r.cfd_residual = number_from_json(cfd.at("residual"));
   r.cfd_converged = cfd.at("converged").get<bool>();
+  r.cfd_stationary = cfd.value("stationary", false);
   r.cfd_wall_s = cfd.at("wall_time_s").get<double>();
   r.cfd_message = cfd.at("message").get<std::string>();
   const auto& acc = j.at("acceleration");
@@ -208,11 +221,13 @@ std::string history_csv(const std::vector<CycleRecord>& history) {
         "airload_residual_l2,airload_residual_relative,inflow_residual_relative,"
         "max_control_change_deg,converged,trim_evaluations,trim_wall_s,cfd_steps,cfd_residual,"
         "cfd_wall_s,relaxation,acceleration_columns,coupler_overhead_s,cycle_wall_s,"
-        "exchange_total_CT,exchange_cfd_CT\n";
+        "exchange_total_CT,exchange_cfd_CT,cfd_stationary,cfd_airload_noise_relative,"
+        "cfd_CT_standard_error,airload_tolerance,airload_noise_limited\n";
   for (const CycleRecord& c : history) {
     const MeasureResult* controls = c.measure("controls");
     const double change_deg =
         controls ? controls->value * deg_per_rad : std::numeric_limits<double>::quiet_NaN();
+    const MeasureResult* airloads = c.measure("airloads");
     for (const RotorCycleRecord& r : c.rotors) {
       os << c.cycle << ',' << r.name;
       for (double v : {r.collective_rad * deg_per_rad,
@@ -241,7 +256,10 @@ std::string history_csv(const std::vector<CycleRecord>& history) {
          << ',' << csv_number(c.cfd_wall_s) << ',' << csv_number(c.relaxation) << ','
          << c.acceleration_columns << ',' << csv_number(c.coupler_overhead_s) << ','
          << csv_number(c.cycle_wall_s) << ',' << csv_number(r.exchange_total_CT) << ','
-         << csv_number(r.exchange_cfd_CT) << '\n';
+         << csv_number(r.exchange_cfd_CT) << ',' << (c.cfd_stationary ? 1 : 0) << ','
+         << csv_number(r.cfd_airload_noise_relative) << ',' << csv_number(r.cfd_CT_standard_error)
+         << ',' << csv_number(airloads ? airloads->tolerance : std::nan("")) << ','
+         << (airloads && airloads->noise_limited ? 1 : 0) << '\n';
     }
   }
   return os.str();

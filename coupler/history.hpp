@@ -9,6 +9,7 @@
 
 #include <cstdint>
 #include <filesystem>
+#include <limits>
 #include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
@@ -39,6 +40,10 @@ struct RotorCycleRecord {
   // weighted |r| at a grid point; relative = residual_l2 / cfd_l2.
   double airload_residual_l2 = 0.0, airload_cfd_l2 = 0.0, airload_residual_max = 0.0;
   double airload_residual_relative = 0.0;
+  // The CFD's statistical error (RotorDiskResult::standard_error): the weighted norm of the
+  // standard-error map over that of c_CFD, and the standard error of cfd_CT. NaN: not reported.
+  double cfd_airload_noise_relative = std::numeric_limits<double>::quiet_NaN();
+  double cfd_CT_standard_error = std::numeric_limits<double>::quiet_NaN();
   // ‖λ_CFD − λ_model‖ / ‖λ_CFD‖ (λ_model: the total inflow the comprehensive model used).
   double inflow_residual_relative = 0.0;
 
@@ -60,7 +65,8 @@ struct CycleRecord {
   std::int64_t cfd_steps = 0;
   double cfd_residual = 0.0;
   bool cfd_converged = false;
-  double cfd_wall_s = 0.0;  // as measured around CfdAdapter::run
+  bool cfd_stationary = false;  // a statistically stationary (unsteady) time average
+  double cfd_wall_s = 0.0;      // as measured around CfdAdapter::run
   std::string cfd_message;
 
   std::string acceleration;  // method name
