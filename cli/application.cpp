@@ -32,9 +32,10 @@ const std::vector<Command>& commands() {
        {1, 1, {"json"}, {"output", "vtk"}},
        run_cfd},
       {"run",
-       "run CASE.json [--output DIR] [--resume] [--json]",
-       "coupled run: trim, CFD, delta airloads, retrim to convergence (restartable with --resume)",
-       {1, 1, {"json", "resume"}, {"output"}},
+       "run CASE.json [--output DIR] [--resume] [--fixed-controls] [--json]",
+       "coupled run: trim, CFD, delta airloads, retrim to convergence (restartable with --resume; "
+       "--fixed-controls: at the case's controls, without its trim block)",
+       {1, 1, {"json", "resume", "fixed-controls"}, {"output"}},
        run_run},
       {"bench",
        "bench lbm [--cells N] [--threads T] [--precision double|float] [--json]\n"

@@ -1,6 +1,9 @@
-// rotorcouple run CASE.json [--output DIR] [--resume] [--json]
+// rotorcouple run CASE.json [--output DIR] [--resume] [--fixed-controls] [--json]
 // The coupled run (DESIGN.md §1.1, §5): trim, CFD, delta airloads, retrim ... to convergence or
-// the case's cycle limit (exit 1, "not converged"). Progress goes to stderr: a status line that
+// the case's cycle limit (exit 1, "not converged"). With --fixed-controls the trim block is set
+// aside, as in `trim --fixed-controls`: every cycle evaluates the rotors at the case's controls
+// (rotors/*/controls, the flight's disk angle) with the current Δc, so that the coupled loads can
+// be compared with a measurement at a known collective. Progress goes to stderr: a status line that
 // updates in place when stderr is a terminal, plain log lines otherwise. Output directory
 // (default: the case's output.dir): history.csv/json, maps/ (final c_CFD, c_total, Δc, inflow
 // per rotor), cycles/cycle-NNN/ (what the CFD wrote), plots/ (gnuplot scripts, data, PNG),
@@ -31,9 +34,18 @@ using airloads::deg_per_rad;
 using Clock = std::chrono::steady_clock;
 
 // The iteration table (one row per cycle and rotor, as preCICE's iterations file).
+// "airload res" is compared with "tolerance"; a tolerance marked * is the noise floor
+// (noise_factor x "CFD noise", the relative standard error of c_CFD: convergence.hpp). "CFD" is
+// how the CFD's run ended: steady, stationary (an unsteady time average) or NOT converged.
 std::string table_header() {
-  return "cycle  rotor        collective  cyc cos  cyc sin  CT         airload res  ctrl chg  "
-         "CFD steps  CFD s    trim s  overhead s  relax    conv\n";
+  return "cycle  rotor        collective  cyc cos  cyc sin  CT         airload res  tolerance   "
+         "CFD noise  ctrl chg  CFD steps  CFD         CFD s    trim s  overhead s  relax    "
+         "conv\n";
+}
+
+std::string cfd_state(const coupler::CycleRecord& r) {
+  if (!r.cfd_converged) return "NOT conv.";
+  return r.cfd_stationary ? "stationary" : "steady";
 }
 
 std::string table_rows(const coupler::CycleRecord& r) {
@@ -44,18 +56,24 @@ std::string table_rows(const coupler::CycleRecord& r) {
   for (std::size_t i = 0; i < r.rotors.size(); ++i) {
     const coupler::RotorCycleRecord& rr = r.rotors[i];
     char line[320];
-    std::snprintf(line, sizeof line, "%5d  %-12.12s %10.4f %8.4f %8.4f  %.7f  %11.3e  %8s  ",
-                  r.cycle, rr.name.c_str(), rr.collective_rad * deg_per_rad,
-                  rr.cyclic_cos_rad * deg_per_rad, rr.cyclic_sin_rad * deg_per_rad, rr.CT,
-                  i == 0 && airloads ? airloads->value : rr.airload_residual_relative,
-                  controls && std::isfinite(controls->value)
-                      ? printf_text("%.4f", controls->value * deg_per_rad).c_str()
-                      : "-");
+    const std::string tolerance = i == 0 && airloads ? printf_text("%.3e", airloads->tolerance) +
+                                                           (airloads->noise_limited ? "*" : " ")
+                                                     : std::string("-");
+    const double noise = i == 0 && airloads ? airloads->noise : rr.cfd_airload_noise_relative;
+    std::snprintf(
+        line, sizeof line, "%5d  %-12.12s %10.4f %8.4f %8.4f  %.7f  %11.3e  %-10s  %9s  %8s  ",
+        r.cycle, rr.name.c_str(), rr.collective_rad * deg_per_rad, rr.cyclic_cos_rad * deg_per_rad,
+        rr.cyclic_sin_rad * deg_per_rad, rr.CT,
+        i == 0 && airloads ? airloads->value : rr.airload_residual_relative, tolerance.c_str(),
+        std::isfinite(noise) ? printf_text("%.2e", noise).c_str() : "-",
+        controls && std::isfinite(controls->value)
+            ? printf_text("%.4f", controls->value * deg_per_rad).c_str()
+            : "-");
     out += line;
     if (i == 0) {
-      std::snprintf(line, sizeof line, "%9lld  %7.2f  %6.2f  %10.3f  %-7s  %s\n",
-                    static_cast<long long>(r.cfd_steps), r.cfd_wall_s, r.trim_wall_s,
-                    r.coupler_overhead_s,
+      std::snprintf(line, sizeof line, "%9lld  %-10s  %7.2f  %6.2f  %10.3f  %-7s  %s\n",
+                    static_cast<long long>(r.cfd_steps), cfd_state(r).c_str(), r.cfd_wall_s,
+                    r.trim_wall_s, r.coupler_overhead_s,
                     std::isfinite(r.relaxation)
                         ? printf_text("%.3f", r.relaxation).c_str()
                         : (r.acceleration_columns > 0
@@ -175,6 +193,8 @@ class RunProgress {
 int run_run(const Arguments& args, std::ostream& out, std::ostream& err) {
   const std::filesystem::path case_path = args.positional().at(0);
   coupler::Case c = coupler::load_case(case_path);
+  const bool fixed_controls = args.flag("fixed-controls");
+  if (fixed_controls) c.trim.reset();
   coupler::CoupledRunOptions options;
   options.output_dir =
       args.option("output") ? std::filesystem::absolute(*args.option("output")) : c.output.dir;
@@ -183,6 +203,8 @@ int run_run(const Arguments& args, std::ostream& out, std::ostream& err) {
   c.output.dir = options.output_dir;
   options.resume = args.flag("resume");
   options.case_text = airloads::read_text_file(case_path);
+  // A restart of the trimmed run is another run than one at fixed controls: the hash says which.
+  if (fixed_controls) options.case_text += "\n[rotorcouple run --fixed-controls]\n";
   // A resume without a usable restart is bad input: say so before the CFD is set up.
   if (options.resume)
     (void)coupler::load_restart(options.output_dir, coupler::case_hash(options.case_text));
@@ -204,6 +226,7 @@ int run_run(const Arguments& args, std::ostream& out, std::ostream& err) {
   nlohmann::json j;
   j["case"] = c.name;
   j["converged"] = r.converged;
+  j["fixed_controls"] = fixed_controls;
   j["cycles"] = r.cycles;
   j["stop_reason"] = r.stop_reason;
   j["rotors"] = r.rotors;
@@ -226,7 +249,8 @@ int run_run(const Arguments& args, std::ostream& out, std::ostream& err) {
     out << j.dump(2) << "\n";
   } else {
     out << "case " << c.name << ": coupled run with " << cfd->name() << ", "
-        << coupler::to_string(c.coupling.acceleration.method) << ": "
+        << coupler::to_string(c.coupling.acceleration.method)
+        << (fixed_controls ? ", fixed controls (no trim)" : "") << ": "
         << (r.converged ? "converged" : "NOT converged") << " (" << r.stop_reason << ")\n\n"
         << table_header();
     double cfd_s = 0.0, overhead_s = 0.0, cycle_s = 0.0;

@@ -75,6 +75,52 @@ TEST(CliRun, TheCycleLimitExitsOneWithTheHistoryInTheJson) {
   fs::remove_all(dir);
 }
 
+TEST(CliRun, FixedControlsRunsTheCoupledLoopAtTheCasesControls) {
+  // The tiny case trims to CT = 0.00459 from 8 deg; with --fixed-controls every cycle keeps the
+  // case's 8 deg (and zero cyclics) and the loads change only through delta c. Cycle 0 has
+  // delta c = 0, so its CT is `trim --fixed-controls`'s, the same model at the same controls.
+  const fs::path dir = scratch("cli-run", "fixed-controls");
+  const fs::path case_path = tiny_case(dir);
+  const CliRun fixed = run_cli({"run", case_path.string(), "--fixed-controls", "--json"});
+  ASSERT_EQ(fixed.status, rotorcouple::cli::exit_not_converged) << fixed.err;  // 2 cycles
+  const auto j = nlohmann::json::parse(fixed.out);
+  EXPECT_TRUE(j.at("fixed_controls").get<bool>());
+  EXPECT_TRUE(j.at("trim").empty()) << j.at("trim");
+  ASSERT_EQ(j.at("history").size(), 2u);
+  for (const auto& cycle : j.at("history")) {
+    const auto& controls = cycle.at("rotors").at(0).at("controls_deg");
+    EXPECT_DOUBLE_EQ(controls.at("collective").get<double>(), 8.0);
+    EXPECT_DOUBLE_EQ(controls.at("cyclic_cos").get<double>(), 0.0);
+    EXPECT_DOUBLE_EQ(controls.at("cyclic_sin").get<double>(), 0.0);
+    EXPECT_TRUE(cycle.at("cfd").contains("stationary"));
+  }
+  const CliRun trim = run_cli({"trim", case_path.string(), "--fixed-controls", "--json"});
+  ASSERT_EQ(trim.status, rotorcouple::cli::exit_success) << trim.err;
+  const double trim_CT = nlohmann::json::parse(trim.out).at("rotors").at(0).at("CT").get<double>();
+  EXPECT_NEAR(j.at("history").at(0).at("rotors").at(0).at("CT").get<double>(), trim_CT,
+              1e-12 * trim_CT);
+  EXPECT_GT(trim_CT, 0.00459 * 1.05);  // the lifting line over-predicts at 8 deg (README)
+
+  // The trimmed run moves the collective; its restart is not one of the fixed-controls run.
+  const fs::path trimmed_out = dir / "trimmed";
+  const CliRun trimmed =
+      run_cli({"run", case_path.string(), "--output", trimmed_out.string(), "--json"});
+  ASSERT_EQ(trimmed.status, rotorcouple::cli::exit_not_converged) << trimmed.err;
+  const double trimmed_collective = nlohmann::json::parse(trimmed.out)
+                                        .at("history")
+                                        .at(0)
+                                        .at("rotors")
+                                        .at(0)
+                                        .at("controls_deg")
+                                        .at("collective")
+                                        .get<double>();
+  EXPECT_LT(trimmed_collective, 7.9);
+  const CliRun mixed = run_cli({"run", case_path.string(), "--fixed-controls", "--resume",
+                                "--output", trimmed_out.string()});
+  EXPECT_EQ(mixed.status, rotorcouple::cli::exit_bad_input) << mixed.err;
+  fs::remove_all(dir);
+}
+
 TEST(CliRun, BadInputExitsTwo) {
   const fs::path dir = scratch("cli-run", "bad");
   // No CFD in the case.
