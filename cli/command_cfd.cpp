@@ -27,6 +27,7 @@
 #include "coupler/case.hpp"
 #include "coupler/cfd_setup.hpp"
 #include "coupler/comprehensive_setup.hpp"
+#include "coupler/coupled_run.hpp"
 #include "coupler/rotor_trim.hpp"
 #include "solvers/comprehensive/inflow_momentum.hpp"
 
@@ -255,6 +256,7 @@ int run_cfd(const Arguments& args, std::ostream& out, std::ostream& err) {
   j["solver"] = adapter->name();
   j["load_mode"] = coupler::to_string(load.mode);
   j["converged"] = d.converged;
+  j["stationary"] = d.stationary;
   j["steps"] = d.steps;
   j["steady_measure"] = std::isfinite(d.residual) ? nlohmann::json(d.residual) : nlohmann::json();
   j["cfd_wall_time_s"] = d.wall_time_s;
@@ -324,6 +326,26 @@ int run_cfd(const Arguments& args, std::ostream& out, std::ostream& err) {
          {{"collective", s.collective_rad * deg_per_rad},
           {"cyclic_cos", s.cyclic_cos_rad * deg_per_rad},
           {"cyclic_sin", s.cyclic_sin_rad * deg_per_rad}}}};
+    if (const auto& e = r.standard_error) {
+      // The statistical error of the time average (docs/coupler.md §2.1; zero from a steady
+      // solver); airloads_relative in the coupler's airload norm.
+      const airloads::AirloadWeights w = coupler::coupling_airload_weights();
+      const double norm = airloads::l2_norm(r.airloads, w);
+      rotor["standard_error"] = {
+          {"CT", e->CT},
+          {"thrust_N", e->thrust_N},
+          {"torque_Nm", e->torque_Nm},
+          {"inflow_ratio_mean", e->inflow_ratio_mean},
+          {"airloads_relative", norm > 0.0 ? airloads::l2_norm(e->airloads, w) / norm : 0.0},
+          {"samples", e->samples},
+          {"autocorrelation_time_samples", e->autocorrelation_time_samples},
+          {"reliable", e->reliable}};
+      text += "rotor " + c.rotors[i].geometry.name + ": standard error of the time average: CT " +
+              printf_text("%.2e", e->CT) + ", c_CFD map " +
+              printf_text("%.2e", norm > 0.0 ? airloads::l2_norm(e->airloads, w) / norm : 0.0) +
+              " (relative, " + printf_text("%.0f", e->samples) + " samples" +
+              (e->reliable ? "" : ", a lower bound") + ")\n";
+    }
     j["rotors"].push_back(rotor);
     text += "rotor " + c.rotors[i].geometry.name + ": CT " + printf_text("%.6f", r.CT) +
             ", thrust " + printf_text("%.2f", r.thrust_N) + " N, torque " +
@@ -339,7 +361,8 @@ int run_cfd(const Arguments& args, std::ostream& out, std::ostream& err) {
     out << j.dump(2) << "\n";
   } else {
     out << "case " << c.name << ": " << adapter->name() << ", load "
-        << coupler::to_string(load.mode) << ": " << (d.converged ? "steady" : "NOT steady")
+        << coupler::to_string(load.mode) << ": "
+        << (d.converged ? (d.stationary ? "statistically stationary" : "steady") : "NOT steady")
         << " after " << d.steps << " steps, " << duration_text(d.wall_time_s) << "\n";
     if (lbm_adapter) out << lbm_adapter->describe();
     if (fv_adapter) out << fv_adapter->describe();

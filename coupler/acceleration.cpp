@@ -190,6 +190,7 @@ void IqnIls::reset() {
   last_relaxation_ = settings_.initial_relaxation;
   columns_used_ = 0;
   filtered_total_ = 0;
+  restarts_ = 0;
 }
 
 void IqnIls::begin_new_problem() {
@@ -244,6 +245,23 @@ Eigen::VectorXd IqnIls::next(const Eigen::VectorXd& x, const Eigen::VectorXd& g)
                                                               : 0;
   check_sizes(x, g, expected);
   const Eigen::VectorXd r = g - x;
+  // Restart on growth: a residual larger than the last one means the secant model fitted what
+  // the CFD does not repeat (its cycle-to-cycle scatter), not the map. Near the fixed point the
+  // columns' G differences are that scatter and their x differences are small, so W V+ looks
+  // like a Jacobian of eigenvalue ~1 and the quasi-Newton step amplifies the scatter
+  // (docs/coupler.md §2.1, measured: the residual grew for 10 cycles with the controls fixed).
+  // The columns are dropped and the step is the initial relaxation, as at the start.
+  if (previous_residual_.size() > 0 && V_.cols() > 0 && r.norm() > previous_residual_.norm()) {
+    V_.resize(r.size(), 0);
+    W_.resize(r.size(), 0);
+    problem_of_column_.resize(0);
+    ++restarts_;
+    previous_residual_ = r;
+    previous_output_ = g;
+    columns_used_ = 0;
+    last_relaxation_ = settings_.initial_relaxation;
+    return x + settings_.initial_relaxation * r;
+  }
   if (previous_residual_.size() > 0) add_column(r - previous_residual_, g - previous_output_);
   previous_residual_ = r;
   previous_output_ = g;
@@ -278,7 +296,8 @@ nlohmann::json IqnIls::save() const {
           {"previous_output", vector_to_json(previous_output_)},
           {"last_relaxation", number_or_null(last_relaxation_)},
           {"columns_used", columns_used_},
-          {"filtered_total", filtered_total_}};
+          {"filtered_total", filtered_total_},
+          {"restarts", restarts_}};
 }
 
 void IqnIls::load(const nlohmann::json& state) {
@@ -308,6 +327,7 @@ void IqnIls::load(const nlohmann::json& state) {
     last_relaxation_ = number_from_json(state.at("last_relaxation"));
     columns_used_ = state.at("columns_used").get<int>();
     filtered_total_ = state.at("filtered_total").get<int>();
+    restarts_ = state.value("restarts", 0);  // states written before restarts existed: none
   } catch (const nlohmann::json::exception& e) {
     throw std::invalid_argument(std::string("iqn-ils state: ") + e.what());
   }

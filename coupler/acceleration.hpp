@@ -128,6 +128,8 @@ class IqnIls final : public Acceleration {
   // Columns currently stored (after the last filtering) and how many the filter has dropped.
   int stored_columns() const noexcept { return static_cast<int>(V_.cols()); }
   int filtered_columns() const noexcept { return filtered_total_; }
+  // Times the columns were dropped because the residual grew (restart on growth, next()).
+  int restarts() const noexcept { return restarts_; }
 
  private:
   void add_column(const Eigen::VectorXd& dr, const Eigen::VectorXd& dg);
@@ -145,6 +147,7 @@ class IqnIls final : public Acceleration {
   double last_relaxation_ = 0.0;
   int columns_used_ = 0;
   int filtered_total_ = 0;
+  int restarts_ = 0;
 };
 
 // The QR filter of IQN-ILS as a function (for tests): the indices (into the columns of V, in

@@ -418,6 +418,38 @@ double relative_error(const BlockedSeries& series, const Eigen::VectorXd& scales
   return worst;
 }
 
+// Drift of the c_CFD map over a record: the mean of the newer half of the samples minus that of
+// the older half, in the field-weighted norm relative to the mean map's, and what may be allowed:
+// the tolerance, or the drift's statistical error (z = 3 standard errors of the difference,
+// 2 x the record mean's: drift_test) when that is larger. The integrals the steady-state
+// detector watches can settle while the load still moves along the span (a contracting wake
+// shifts it between root and tip): the coupler uses the map, so the map must have settled too.
+struct MapDrift {
+  double relative = 0.0;
+  double allowed = 0.0;
+  bool settled() const { return relative <= allowed; }
+};
+
+MapDrift map_drift(const std::deque<Eigen::VectorXd>& samples, Eigen::Index m,
+                   const Eigen::Vector3d& field, double tolerance) {
+  MapDrift out;
+  if (samples.size() < 2) return out;
+  const Eigen::VectorXd w = packed_map_weights(m, field);
+  const std::size_t half = samples.size() / 2;
+  Eigen::VectorXd older = Eigen::VectorXd::Zero(w.size()), newer = older;
+  for (std::size_t k = 0; k < half; ++k) {
+    older += samples[k];
+    newer += samples[samples.size() - half + k];
+  }
+  const MeanWithError e = mean_with_error(samples, w);
+  const double norm = e.mean.cwiseProduct(w).norm();
+  if (!(norm > 0.0)) return out;
+  out.relative = (newer - older).cwiseProduct(w).norm() / static_cast<double>(half) / norm;
+  const double noise = samples.size() >= 4 ? e.standard_error.cwiseProduct(w).norm() / norm : 0.0;
+  out.allowed = std::max(tolerance, 3.0 * 2.0 * noise);
+  return out;
+}
+
 // The time average of one rotor's packed samples and its standard error.
 struct PackedAverage {
   Eigen::VectorXd mean;
@@ -658,6 +690,22 @@ DiskFlowRun ActuatorDiskFlow::run(const std::vector<airloads::RotorDiskState>& r
   // its ramp) started, as block means, minus the older halves dropped while it still drifted.
   std::vector<BlockedSeries> record(rotors.size(), BlockedSeries(128));
   BlockedSeries record_q(128);  // the detector's quantities, blocked alike
+  // Whether every rotor's c_CFD map shows no drift beyond its allowance (MapDrift) over the
+  // steady-state window (stationary_record = false) or the stationary record; the worst ratio
+  // of drift to allowance is kept for the message.
+  double map_drift_ratio = 0.0;
+  auto maps_settled = [&](bool stationary_record) {
+    map_drift_ratio = 0.0;
+    bool settled = true;
+    for (std::size_t n = 0; n < rotors.size(); ++n) {
+      const MapDrift d = map_drift(stationary_record ? record[n].blocks() : averages[n].samples(),
+                                   static_cast<Eigen::Index>(rotors[n].grid.size()),
+                                   settings_.error_field_weights, settings_.steady_tolerance);
+      if (d.allowed > 0.0) map_drift_ratio = std::max(map_drift_ratio, d.relative / d.allowed);
+      settled = settled && d.settled();
+    }
+    return settled;
+  };
   auto drop_record_half = [&] {
     record_q.drop_older_half();
     for (BlockedSeries& b : record)
@@ -767,7 +815,7 @@ DiskFlowRun ActuatorDiskFlow::run(const std::vector<airloads::RotorDiskState>& r
       record_q.push(q);
       measure = detector.measure();
       if (ramp_done) eta.add(static_cast<double>(steps), measure);
-      if (ramp_done && detector.steady()) {
+      if (ramp_done && detector.steady() && maps_settled(false)) {
         converged = true;
         break;
       }
@@ -778,7 +826,7 @@ DiskFlowRun ActuatorDiskFlow::run(const std::vector<airloads::RotorDiskState>& r
       if (ramp_done && drift.stationary &&
           record_q.samples() >=
               static_cast<std::size_t>(settings_.stationary_min_windows) * window_samples &&
-          relative_error(record_q, scales) < settings_.steady_tolerance) {
+          relative_error(record_q, scales) < settings_.steady_tolerance && maps_settled(true)) {
         converged = true;
         stationary = true;
         break;
@@ -815,7 +863,7 @@ DiskFlowRun ActuatorDiskFlow::run(const std::vector<airloads::RotorDiskState>& r
   // At the step limit a flow that is not steady but shows no drift beyond its statistical error
   // is a valid time average (its error says how good), not a failure.
   const DriftTest final_drift = drift_test(record_q, scales, settings_.steady_tolerance);
-  if (!converged && ramp_done && final_drift.stationary) {
+  if (!converged && ramp_done && final_drift.stationary && maps_settled(true)) {
     converged = true;
     stationary = true;
   }
@@ -890,24 +938,27 @@ DiskFlowRun ActuatorDiskFlow::run(const std::vector<airloads::RotorDiskState>& r
         << (steps >= settings_.max_steps ? " (step limit max_steps reached)" : "")
         << ", not steady: disk thrust and mean inflow vary by " << measure << " (tolerance "
         << settings_.steady_tolerance << "); averaged over the last " << result.averaging_steps
-        << " steps, no drift beyond " << final_drift.worst_ratio
-        << " of its allowance; standard error of the mean thrust "
+        << " steps, drift of the disk quantities " << final_drift.worst_ratio
+        << " and of the c_CFD map " << map_drift_ratio
+        << " of their allowance; standard error of the mean thrust "
         << e.thrust_N / std::max(std::abs(result.rotors.front().thrust_N), 1e-300)
         << " (relative), autocorrelation time " << e.autocorrelation_time_samples << " samples";
   } else if (converged) {
     msg << "steady after " << steps << " steps: disk thrust and mean inflow vary by " << measure
         << " (std/|mean| over " << window_samples << " samples of "
-        << settings_.sample_interval_steps << " steps) < tolerance " << settings_.steady_tolerance;
+        << settings_.sample_interval_steps << " steps) < tolerance " << settings_.steady_tolerance
+        << ", c_CFD map drift " << map_drift_ratio << " of its allowance";
   } else {
     msg << "not converged: step limit max_steps = " << settings_.max_steps
         << " reached; steady-state measure " << measure << " (tolerance "
         << settings_.steady_tolerance << ")"
         << (std::isfinite(measure) ? "" : ", the averaging window was never full")
         << ". Results are the average of the last " << averages.front().size() << " samples"
-        << (final_drift.enough_samples
-                ? "; the record still drifts (" + round_trip_text(final_drift.worst_ratio) +
-                      " of the drift its statistical error allows)"
-                : "");
+        << (final_drift.enough_samples ? "; the record still drifts (disk quantities " +
+                                             round_trip_text(final_drift.worst_ratio) +
+                                             ", c_CFD map " + round_trip_text(map_drift_ratio) +
+                                             " of the drift their statistical error allows)"
+                                       : "");
   }
   result.message = msg.str();
   return result;

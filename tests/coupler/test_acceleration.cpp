@@ -167,10 +167,11 @@ TEST(Acceleration, QrFilterDropsADuplicatedColumn) {
 
 TEST(Acceleration, IqnIlsFiltersARepeatedResidualDifference) {
   // Three evaluations whose residuals change by the same d twice: the newer column repeats the
-  // older one and carries no information, so the filter drops the older.
+  // older one and carries no information, so the filter drops the older. (The residuals shrink,
+  // |r| = 5.2, 4.6, 4.2, so that the restart on growth, tested below, stays out of it.)
   IqnIls iqn({0.5, 10, 0, 1e-2});
-  const Eigen::Vector3d d(1.0, 0.5, -0.25);
-  const Eigen::Vector3d r0(1.0, 1.0, 1.0), r1 = r0 + d, r2 = r1 + d;
+  const Eigen::Vector3d d(-1.0, -0.5, 0.25);
+  const Eigen::Vector3d r0(3.0, 3.0, 3.0), r1 = r0 + d, r2 = r1 + d;
   const Eigen::Vector3d x0 = Eigen::Vector3d::Zero(), x1(0.1, 0.2, 0.3), x2(0.4, -0.1, 0.2);
   iqn.next(x0, x0 + r0);
   iqn.next(x1, x1 + r1);
@@ -178,6 +179,26 @@ TEST(Acceleration, IqnIlsFiltersARepeatedResidualDifference) {
   iqn.next(x2, x2 + r2);
   EXPECT_EQ(iqn.stored_columns(), 1);
   EXPECT_EQ(iqn.filtered_columns(), 1);
+}
+
+TEST(Acceleration, IqnIlsRestartsWhenTheResidualGrows) {
+  // A residual larger than the last one after a quasi-Newton step: the columns are dropped and
+  // the step is the initial relaxation x + 0.5 r; the count survives save and load.
+  IqnIls iqn({0.5, 10, 0, 1e-2});
+  const Eigen::Vector3d x0 = Eigen::Vector3d::Zero(), x1(0.1, 0.2, 0.3), x2(0.4, -0.1, 0.2);
+  const Eigen::Vector3d r0(1.0, 1.0, 1.0), r1(0.5, 0.4, 0.3), r2(0.9, -0.8, 0.7);
+  iqn.next(x0, x0 + r0);
+  iqn.next(x1, x1 + r1);  // shrinking: one column, a quasi-Newton step
+  EXPECT_EQ(iqn.stored_columns(), 1);
+  EXPECT_EQ(iqn.restarts(), 0);
+  const Eigen::VectorXd step = iqn.next(x2, x2 + r2);  // |r2| > |r1|
+  EXPECT_EQ(iqn.stored_columns(), 0);
+  EXPECT_EQ(iqn.restarts(), 1);
+  EXPECT_TRUE(step.isApprox(x2 + 0.5 * r2, 1e-15));
+  EXPECT_DOUBLE_EQ(iqn.last_relaxation(), 0.5);
+  IqnIls loaded({0.5, 10, 0, 1e-2});
+  loaded.load(iqn.save());
+  EXPECT_EQ(loaded.restarts(), 1);
 }
 
 TEST(Acceleration, IqnIlsKeepsTheColumnsOfReusedProblemsOnly) {

@@ -13,6 +13,7 @@
 #include <map>
 #include <numbers>
 #include <optional>
+#include <random>
 
 #include "airloads/angle_units.hpp"
 #include "airloads/disk_field.hpp"
@@ -99,6 +100,13 @@ class MomentumCfd final : public adapters::CfdAdapter {
  public:
   // fail_at_run: throw a CfdError in that run (1-based), as a crashed CFD would.
   explicit MomentumCfd(std::optional<int> fail_at_run = std::nullopt) : fail_at_(fail_at_run) {}
+  // An unsteady CFD's sampling error: every c_CFD entry times (1 + relative x a standard normal
+  // number drawn afresh in every run), and, if `report`, that error's standard deviation as the
+  // result's standard error with the run marked statistically stationary.
+  void add_noise(double relative, bool report) {
+    noise_ = relative;
+    report_noise_ = report;
+  }
   std::string name() const override { return "momentum-theory test CFD"; }
 
   adapters::CfdResult run(const adapters::CfdRequest& request,
@@ -124,15 +132,31 @@ class MomentumCfd final : public adapters::CfdAdapter {
       r.torque_Nm = m.torque_Nm;
       r.CT = m.CT;
       r.inflow_ratio_mean = m.inflow_ratio;
+      if (noise_ > 0.0) add_sampling_error(r);
       out.rotors.push_back(std::move(r));
       out.diagnostics.steps += m.iterations;
       lambdas.push_back(m.inflow_ratio);
     }
     lambda_ = lambdas;
     out.diagnostics.converged = true;
+    out.diagnostics.stationary = noise_ > 0.0 && report_noise_;
     out.diagnostics.message = "momentum balance to 1e-15";
     if (progress) progress({out.diagnostics.steps, 500, 0.0, 1e-15, 0.0});
     return out;
+  }
+  void add_sampling_error(airloads::RotorDiskResult& r) {
+    std::mt19937_64 rng(static_cast<std::uint64_t>(runs_));
+    std::normal_distribution<double> normal;
+    airloads::TimeAverageError e;
+    e.airloads = airloads::AirloadMap::zeros(r.airloads.grid);
+    for (auto [field, error] : {std::pair{&r.airloads.M2cn, &e.airloads.M2cn},
+                                {&r.airloads.M2cc, &e.airloads.M2cc},
+                                {&r.airloads.M2cm, &e.airloads.M2cm}}) {
+      *error = noise_ * field->abs();
+      for (Eigen::Index k = 0; k < field->size(); ++k)
+        (*field)(k) *= 1.0 + noise_ * normal(rng);
+    }
+    if (report_noise_) r.standard_error = std::move(e);
   }
   void save_state(const fs::path& dir) const override {
     fs::create_directories(dir);
@@ -150,6 +174,8 @@ class MomentumCfd final : public adapters::CfdAdapter {
   std::optional<int> fail_at_;
   int runs_ = 0;
   std::vector<double> lambda_;
+  double noise_ = 0.0;
+  bool report_noise_ = false;
 };
 
 // ---- the case ----------------------------------------------------------------------------------
@@ -328,6 +354,57 @@ TEST(CoupledRun, ConvergesToTheMomentumTheoryFixedPoint) {
     ++lines;
   EXPECT_EQ(lines, r.cycles + 1);
   fs::remove_all(out);
+}
+
+TEST(CoupledRun, ANoisyStationaryCfdConvergesOnItsNoiseFloorOnlyWhenItReportsTheNoise) {
+  // A CFD whose c_CFD carries a fresh 1e-3 relative sampling error in every run: the residual
+  // at the fixed point is the difference of two runs' errors, |r| ~ sqrt(2) 1e-3, far above the
+  // case's tolerance 1e-6. Reported as the standard error of a stationary result, the tolerance
+  // becomes the floor 2 x 1e-3 and the run converges (noise-limited, stationary in the history);
+  // unreported, the same run cannot converge and stops at its cycle limit. (Controls tolerance
+  // 0.01 deg: the trim follows the noise of CT, about 1e-3 / sqrt(number of entries).)
+  std::string text = case_text("none", 12);
+  const std::string strict = R"("controls_deg": 1e-5)";
+  text.replace(text.find(strict), strict.size(), R"("controls_deg": 0.01)");
+  for (const bool report : {true, false}) {
+    const fs::path out = scratch(report ? "noise-reported" : "noise-unreported");
+    const coupler::Case c = coupler::parse_case(text, case_path);
+    MomentumCfd cfd;
+    cfd.add_noise(1e-3, report);
+    const coupler::CoupledRunResult r = coupler::run_coupled(c, cfd, options_for(out, text));
+    const coupler::CycleRecord& last = r.history.back();
+    const coupler::MeasureResult* airloads = last.measure("airloads");
+    ASSERT_NE(airloads, nullptr);
+    if (report) {
+      ASSERT_TRUE(r.converged) << r.stop_reason;
+      EXPECT_LE(r.cycles, 6);
+      EXPECT_TRUE(airloads->noise_limited);
+      EXPECT_NEAR(airloads->noise, 1e-3, 2e-4);  // the reported error in the coupler's norm
+      EXPECT_DOUBLE_EQ(airloads->tolerance, 2.0 * airloads->noise);
+      EXPECT_DOUBLE_EQ(airloads->tolerance_requested, 1e-6);
+      EXPECT_GT(airloads->value, 1e-6);  // met by the floor, not by the tolerance
+      EXPECT_TRUE(last.cfd_stationary);
+      const auto history = nlohmann::json::parse(airloads::read_text_file(out / "history.json"));
+      const auto& measure = history.at("history").back().at("measures").at(1);
+      EXPECT_TRUE(measure.at("noise_limited").get<bool>());
+      EXPECT_TRUE(history.at("history").back().at("cfd").at("stationary").get<bool>());
+      EXPECT_NEAR(history.at("history")
+                      .back()
+                      .at("rotors")
+                      .at(0)
+                      .at("cfd")
+                      .at("airload_noise_relative")
+                      .get<double>(),
+                  airloads->noise, 1e-12);
+    } else {
+      EXPECT_FALSE(r.converged);
+      EXPECT_EQ(r.cycles, 12);
+      EXPECT_FALSE(airloads->noise_limited);
+      EXPECT_TRUE(std::isnan(airloads->noise));
+      EXPECT_GT(airloads->value, 1e-4);
+    }
+    fs::remove_all(out);
+  }
 }
 
 TEST(CoupledRun, EveryMethodConvergesAndIqnIlsIsNotSlowerThanPlainIteration) {
