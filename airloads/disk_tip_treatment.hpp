@@ -24,8 +24,9 @@
 //    vortex of the disk's own pressure jump), the correction still follows the blade's load
 //    and not the CFD's error there. F is Prandtl's tip factor times, with root_loss, his root
 //    factor at the root cutout (tip_loss.hpp), at the helix angle of the blade's own wake,
-//    atan((V_n + v_own) / U_T); v_blade is found by a scalar root solve per section. The lift is not scaled: the fluid
-//    receives the blade's whole load, which is itself reduced at the tip by the larger inflow.
+//    atan((V_n + v_own) / U_T); v_blade is found by a scalar root solve per section. The lift is
+//    not scaled: the fluid receives the blade's whole load, which is itself reduced at the tip by
+//    the larger inflow.
 //  - "edge-corrected" (the default): "prandtl-inflow" plus a correction of the disk's own edge
 //    vortex. A disk whose load ends at its edge carries a steady vortex there (the pressure jump
 //    drives air round the edge; ../shared/papers/000_9c1a5f47ecbe5e62.txt, Discussion), which a
