@@ -26,6 +26,7 @@
 #include "coupler/case.hpp"
 #include "coupler/cfd_setup.hpp"
 #include "coupler/coupled_run.hpp"
+#include "tests/common/sectional_lift.hpp"
 
 // A named namespace: the unity build puts this file in one translation unit with the other slow
 // coupler tests.
@@ -51,22 +52,10 @@ std::map<double, double> measured_cl() {
   return cl;
 }
 
-// The psi-mean of M^2 c_n divided by (M_tip r/R)^2 (the report's cl is on the local dynamic
-// pressure), linearly interpolated between exchange-grid stations.
 double predicted_cl(const airloads::AirloadMap& c_total, double tip_mach, double r_R) {
-  const airloads::DiskGrid& g = c_total.grid;
-  auto at = [&](std::size_t i) {
-    const double r = g.r_R(i);
-    return c_total.M2cn.row(static_cast<Eigen::Index>(i)).mean() / std::pow(tip_mach * r, 2);
-  };
-  for (std::size_t i = 0; i + 1 < g.n_r(); ++i) {
-    if (g.r_R(i) <= r_R && r_R <= g.r_R(i + 1)) {
-      const double t = (r_R - g.r_R(i)) / (g.r_R(i + 1) - g.r_R(i));
-      return (1.0 - t) * at(i) + t * at(i + 1);
-    }
-  }
-  ADD_FAILURE() << "r/R " << r_R << " outside the exchange grid";
-  return 0.0;
+  const double cl = test::psi_mean_section_cl(c_total, tip_mach, r_R);
+  EXPECT_TRUE(std::isfinite(cl)) << "r/R " << r_R << " outside the exchange grid";
+  return cl;
 }
 
 TEST(CaradonnaTungCoupled, SectionalLiftMatchesTable17AndTheTipUnloads) {

@@ -24,6 +24,7 @@
 #include "coupler/case.hpp"
 #include "coupler/cfd_setup.hpp"
 #include "coupler/coupled_run.hpp"
+#include "tests/common/sectional_lift.hpp"
 
 namespace grid_convergence {
 namespace fs = std::filesystem;
@@ -38,20 +39,6 @@ struct Outcome {
   double cl_089 = 0.0;
   double cl_096 = 0.0;
 };
-
-double psi_mean_cl(const airloads::AirloadMap& m, double tip_mach, double r_R) {
-  const airloads::DiskGrid& g = m.grid;
-  auto at = [&](std::size_t i) {
-    return m.M2cn.row(static_cast<Eigen::Index>(i)).mean() / std::pow(tip_mach * g.r_R(i), 2);
-  };
-  for (std::size_t i = 0; i + 1 < g.n_r(); ++i) {
-    if (g.r_R(i) <= r_R && r_R <= g.r_R(i + 1)) {
-      const double t = (r_R - g.r_R(i)) / (g.r_R(i + 1) - g.r_R(i));
-      return (1.0 - t) * at(i) + t * at(i + 1);
-    }
-  }
-  return std::nan("");
-}
 
 Outcome run_at(const std::string& solver, int cells_per_radius) {
   coupler::Case c = coupler::load_case(fs::path(ROTORCOUPLE_SOURCE_DIR) / "examples" /
@@ -80,8 +67,8 @@ Outcome run_at(const std::string& solver, int cells_per_radius) {
   const double tip_mach = c.rotors.at(0).tip_speed_m_s() / c.atmosphere.state.speed_of_sound_m_s;
   const airloads::AirloadMap m =
       airloads::read_airload_map_csv(options.output_dir / "maps" / "main_c_total.csv").map;
-  o.cl_089 = psi_mean_cl(m, tip_mach, 0.89);
-  o.cl_096 = psi_mean_cl(m, tip_mach, 0.96);
+  o.cl_089 = test::psi_mean_section_cl(m, tip_mach, 0.89);
+  o.cl_096 = test::psi_mean_section_cl(m, tip_mach, 0.96);
   fs::remove_all(options.output_dir);
   return o;
 }
