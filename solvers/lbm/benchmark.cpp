@@ -13,14 +13,71 @@
 
 namespace rotorcouple::lbm {
 namespace {
+
 double process_cpu_seconds() {
   timespec t{};
   clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
   return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
 }
-}  // namespace
 
-namespace {
+// A Taylor-Green-like field at lattice point p of an n^3 cube, so that the arithmetic sees
+// realistic values.
+FlowSample taylor_green_state(int n, double px, double py, double pz) {
+  const double k = 2.0 * std::numbers::pi / n;
+  const double x = k * px, y = k * py, z = k * pz;
+  return FlowSample{1.0,
+                    {0.05 * std::sin(x) * std::cos(y) * std::cos(z),
+                     -0.05 * std::cos(x) * std::sin(y) * std::cos(z), 0.0}};
+}
+
+struct Timing {
+  int steps = 0;
+  double seconds = 0.0;  // best wall time of the repeats
+  double cpu_seconds = 0.0;
+};
+
+// Times advance(k) = k steps: `warmup` steps first, then (options.steps <= 0) as many steps as
+// take about a second, rounded up to a multiple of `step_multiple`, and the best of
+// options.repeats runs.
+template <class Advance>
+Timing time_steps(const BenchmarkOptions& options, int warmup, int step_multiple, Advance advance) {
+  using Clock = std::chrono::steady_clock;
+  advance(warmup);
+  Timing t;
+  t.steps = options.steps;
+  if (t.steps <= 0) {
+    const auto t0 = Clock::now();
+    advance(warmup);
+    const double per_step = std::chrono::duration<double>(Clock::now() - t0).count() / warmup;
+    t.steps = std::max(2, step_multiple * static_cast<int>(std::ceil(
+                                              1.0 / std::max(per_step, 1e-6) / step_multiple)));
+  }
+  for (int r = 0; r < std::max(1, options.repeats); ++r) {
+    const auto t0 = Clock::now();
+    const double cpu0 = process_cpu_seconds();
+    advance(t.steps);
+    const double wall = std::chrono::duration<double>(Clock::now() - t0).count();
+    if (r == 0 || wall < t.seconds) {
+      t.seconds = wall;
+      t.cpu_seconds = process_cpu_seconds() - cpu0;
+    }
+  }
+  return t;
+}
+
+// The fields every benchmark reports; mlups and the cell counts are the caller's.
+BenchmarkResult timed_result(const BenchmarkOptions& options, int threads, const Timing& t) {
+  BenchmarkResult r;
+  r.threads = threads;
+  r.precision = options.precision;
+  r.bytes_per_cell = d3q19::kQ * bytes_per_value(options.precision);
+  r.bytes_moved_per_cell = 2 * r.bytes_per_cell;
+  r.steps = t.steps;
+  r.seconds = t.seconds;
+  r.cpu_utilization = t.cpu_seconds / (t.seconds * threads);
+  r.smagorinsky_constant = options.smagorinsky_constant;
+  return r;
+}
 
 // The refined cube: the same field, one level over cells n/4 .. 3n/4 (refinement.hpp).
 BenchmarkResult run_refined_benchmark(const BenchmarkOptions& options) {
@@ -34,49 +91,16 @@ BenchmarkResult run_refined_benchmark(const BenchmarkOptions& options) {
   config.coarse.divergence_check_interval = 0;
   config.boxes = {{{n / 4, n / 4, n / 4}, {3 * n / 4, 3 * n / 4, 3 * n / 4}}};
   RefinedLattice lattice(config);
-  const double k = 2.0 * std::numbers::pi / n;
-  lattice.initialize([&](const Vec3& p) {
-    const double x = k * p[0], y = k * p[1], z = k * p[2];
-    return FlowSample{1.0,
-                      {0.05 * std::sin(x) * std::cos(y) * std::cos(z),
-                       -0.05 * std::cos(x) * std::sin(y) * std::cos(z), 0.0}};
-  });
-  using Clock = std::chrono::steady_clock;
-  lattice.step(2);  // warm-up
-  int steps = options.steps;
-  if (steps <= 0) {
-    const auto t0 = Clock::now();
-    lattice.step(2);
-    const double per_step = std::chrono::duration<double>(Clock::now() - t0).count() / 2.0;
-    steps = std::max(2, static_cast<int>(std::ceil(1.0 / std::max(per_step, 1e-6))));
-  }
-  double seconds = 0.0, cpu_seconds = 0.0;
-  for (int r = 0; r < std::max(1, options.repeats); ++r) {
-    const auto t0 = Clock::now();
-    const double cpu0 = process_cpu_seconds();
-    lattice.step(steps);
-    const double wall = std::chrono::duration<double>(Clock::now() - t0).count();
-    if (r == 0 || wall < seconds) {
-      seconds = wall;
-      cpu_seconds = process_cpu_seconds() - cpu0;
-    }
-  }
+  lattice.initialize([&](const Vec3& p) { return taylor_green_state(n, p[0], p[1], p[2]); });
+  const Timing t = time_steps(options, 2, 1, [&](int k) { lattice.step(k); });
   lattice.check_divergence();
   const auto coarse_fluid = static_cast<double>(n) * n * n - std::pow(n / 2, 3);
   const auto fine_cells = static_cast<double>(lattice.level(1).config().size.cells());
-  BenchmarkResult r;
+  BenchmarkResult r = timed_result(options, config.coarse.threads, t);
   r.refined = true;
   r.cells = static_cast<std::int64_t>(coarse_fluid + fine_cells);
-  r.threads = config.coarse.threads;
-  r.precision = options.precision;
-  r.bytes_per_cell = d3q19::kQ * bytes_per_value(options.precision);
-  r.bytes_moved_per_cell = 2 * r.bytes_per_cell;
-  r.steps = steps;
-  r.seconds = seconds;
-  r.cpu_utilization = cpu_seconds / (seconds * r.threads);
-  r.mlups = (coarse_fluid + 2.0 * fine_cells) * steps / seconds / 1e6;
-  r.fine_equivalent_mlups = lattice.fine_equivalent_updates_per_step() * steps / seconds / 1e6;
-  r.smagorinsky_constant = options.smagorinsky_constant;
+  r.mlups = (coarse_fluid + 2.0 * fine_cells) * t.steps / t.seconds / 1e6;
+  r.fine_equivalent_mlups = lattice.fine_equivalent_updates_per_step() * t.steps / t.seconds / 1e6;
   return r;
 }
 
@@ -93,15 +117,7 @@ BenchmarkResult run_kernel_benchmark(const BenchmarkOptions& options) {
   config.threads = options.threads > 0 ? options.threads : omp_get_max_threads();
   config.divergence_check_interval = 0;
   auto solver = Solver::create(config);
-
-  // A Taylor-Green-like field so that the arithmetic sees realistic values.
-  const double k = 2.0 * std::numbers::pi / n;
-  solver->initialize([&](const CellIndex& c) {
-    const double x = k * c[0], y = k * c[1], z = k * c[2];
-    return FlowSample{1.0,
-                      {0.05 * std::sin(x) * std::cos(y) * std::cos(z),
-                       -0.05 * std::cos(x) * std::sin(y) * std::cos(z), 0.0}};
-  });
+  solver->initialize([&](const CellIndex& c) { return taylor_green_state(n, c[0], c[1], c[2]); });
   std::vector<CellForce> forces;
   if (options.forced_disk) {
     const double r = n / 4.0;
@@ -115,41 +131,14 @@ BenchmarkResult run_kernel_benchmark(const BenchmarkOptions& options) {
     }
     solver->set_forces(forces);
   }
-
-  using Clock = std::chrono::steady_clock;
-  solver->step(4);  // warm-up: page faults, caches, both parities
-  int steps = options.steps;
-  if (steps <= 0) {
-    const auto t0 = Clock::now();
-    solver->step(4);
-    const double per_step = std::chrono::duration<double>(Clock::now() - t0).count() / 4.0;
-    steps = std::max(2, 2 * static_cast<int>(std::ceil(1.0 / std::max(per_step, 1e-6) / 2.0)));
-  }
-  double seconds = 0.0, cpu_seconds = 0.0;
-  for (int r = 0; r < std::max(1, options.repeats); ++r) {
-    const auto t0 = Clock::now();
-    const double cpu0 = process_cpu_seconds();
-    solver->step(steps);
-    const double wall = std::chrono::duration<double>(Clock::now() - t0).count();
-    if (r == 0 || wall < seconds) {
-      seconds = wall;
-      cpu_seconds = process_cpu_seconds() - cpu0;
-    }
-  }
+  // Warm-up of 4 steps (page faults, caches, both parities); an even step count, so that the
+  // timed runs end on the same parity.
+  const Timing t = time_steps(options, 4, 2, [&](int k) { solver->step(k); });
   solver->check_divergence();
-
-  BenchmarkResult r;
+  BenchmarkResult r = timed_result(options, config.threads, t);
   r.cells = config.size.cells();
-  r.threads = config.threads;
-  r.precision = options.precision;
-  r.bytes_per_cell = d3q19::kQ * bytes_per_value(options.precision);
-  r.bytes_moved_per_cell = 2 * r.bytes_per_cell;
-  r.steps = steps;
-  r.seconds = seconds;
-  r.cpu_utilization = cpu_seconds / (seconds * config.threads);
-  r.mlups = static_cast<double>(r.cells) * steps / seconds / 1e6;
+  r.mlups = static_cast<double>(r.cells) * t.steps / t.seconds / 1e6;
   r.forced_cells = static_cast<std::int64_t>(forces.size());
-  r.smagorinsky_constant = options.smagorinsky_constant;
   return r;
 }
 
