@@ -37,6 +37,9 @@ using Clock = std::chrono::steady_clock;
 // "airload res" is compared with "tolerance"; a tolerance marked * is the noise floor
 // (noise_factor x "CFD noise", the relative standard error of c_CFD: convergence.hpp). "CFD" is
 // how the CFD's run ended: steady, stationary (an unsteady time average) or NOT converged.
+// "avgN" under relax: the cycles are averaged (coupler/cycle_averaging.hpp), the next Δc is the
+// mean of N cycles' corrections, "airload res" is the relative standard error of that mean and
+// "CFD noise" the relative scatter of one cycle's correction.
 std::string table_header() {
   return "cycle  rotor        collective  cyc cos  cyc sin  CT         airload res  tolerance   "
          "CFD noise  ctrl chg  CFD steps  CFD         CFD s    trim s  overhead s  relax    "
@@ -60,11 +63,13 @@ std::string table_rows(const coupler::CycleRecord& r) {
                                                            (airloads->noise_limited ? "*" : " ")
                                                      : std::string("-");
     const double noise = i == 0 && airloads ? airloads->noise : rr.cfd_airload_noise_relative;
+    // One averaged sample has no standard error yet: "-".
+    const double value = i == 0 && airloads ? airloads->value : rr.airload_residual_relative;
     std::snprintf(
-        line, sizeof line, "%5d  %-12.12s %10.4f %8.4f %8.4f  %.7f  %11.3e  %-10s  %9s  %8s  ",
+        line, sizeof line, "%5d  %-12.12s %10.4f %8.4f %8.4f  %.7f  %11s  %-10s  %9s  %8s  ",
         r.cycle, rr.name.c_str(), rr.collective_rad * deg_per_rad, rr.cyclic_cos_rad * deg_per_rad,
         rr.cyclic_sin_rad * deg_per_rad, rr.CT,
-        i == 0 && airloads ? airloads->value : rr.airload_residual_relative, tolerance.c_str(),
+        std::isfinite(value) ? printf_text("%.3e", value).c_str() : "-", tolerance.c_str(),
         std::isfinite(noise) ? printf_text("%.2e", noise).c_str() : "-",
         controls && std::isfinite(controls->value)
             ? printf_text("%.4f", controls->value * deg_per_rad).c_str()
@@ -74,7 +79,8 @@ std::string table_rows(const coupler::CycleRecord& r) {
       std::snprintf(line, sizeof line, "%9lld  %-10s  %7.2f  %6.2f  %10.3f  %-7s  %s\n",
                     static_cast<long long>(r.cfd_steps), cfd_state(r).c_str(), r.cfd_wall_s,
                     r.trim_wall_s, r.coupler_overhead_s,
-                    std::isfinite(r.relaxation)
+                    r.averaged_samples > 0 ? ("avg" + std::to_string(r.averaged_samples)).c_str()
+                    : std::isfinite(r.relaxation)
                         ? printf_text("%.3f", r.relaxation).c_str()
                         : (r.acceleration_columns > 0
                                ? ("QN" + std::to_string(r.acceleration_columns)).c_str()

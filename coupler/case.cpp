@@ -149,6 +149,10 @@ constexpr std::array<EnumName<AccelerationMethod>, 4> acceleration_methods{{
     {"aitken", AccelerationMethod::aitken},
     {"iqn-ils", AccelerationMethod::iqn_ils},
 }};
+constexpr std::array<EnumName<AveragingStart>, 2> averaging_starts{{
+    {"auto", AveragingStart::automatic},
+    {"never", AveragingStart::never},
+}};
 
 template <class Enum, std::size_t N>
 std::span<const EnumName<Enum>> names(const std::array<EnumName<Enum>, N>& table) {
@@ -1125,6 +1129,22 @@ AccelerationSettings read_acceleration(std::optional<JsonObjectReader> in) {
   return s;
 }
 
+CycleAveragingSettings read_averaging(std::optional<JsonObjectReader> in) {
+  CycleAveragingSettings s;
+  if (!in) return s;
+  s.start = in->optional_enum("start", AveragingStart::automatic, names(averaging_starts),
+                              "when the cycles' corrections start to be averaged: auto (the "
+                              "residual grows at the CFD's noise), never");
+  s.start_below = in->optional_number(
+      "start_below", 20.0, Range::closed(1.0, 1000.0), "-",
+      "auto: only while the airload residual is below this many airload tolerances");
+  s.min_samples = static_cast<int>(
+      in->optional_integer("min_samples", 3, IntegerRange::closed(2, 1000),
+                           "cycles averaged before the mean's standard error can converge"));
+  in->finish();
+  return s;
+}
+
 CouplingSettings read_coupling(std::optional<JsonObjectReader> in) {
   CouplingSettings s;
   s.controls_tolerance_rad = 0.01 * rad_per_deg;
@@ -1147,6 +1167,10 @@ CouplingSettings read_coupling(std::optional<JsonObjectReader> in) {
         "the airload tolerance is at least this many times the CFD's relative standard error");
     tolerance->finish();
   }
+  if (s.mode == CouplingMode::inflow)
+    in->forbid("averaging", "it averages delta airloads (mode is \"inflow\")");
+  s.averaging = read_averaging(in->optional_object(
+      "averaging", "averaging of the cycles once the residual is the CFD's noise"));
   in->finish();
   return s;
 }

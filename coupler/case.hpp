@@ -382,6 +382,19 @@ struct AccelerationSettings {
   double filter_limit = 1e-2;  // iqn-ils: QR filter threshold
 };
 
+// Averaging of the iteration over cycles once the airload residual is the CFD's noise
+// (coupler/cycle_averaging.hpp, docs/coupler.md §2.3). Delta-airload coupling only.
+enum class AveragingStart {
+  automatic,  // when the residual grows below start_below x the tolerance, in cycle 2 or later
+  never,      // the accelerator runs to the end
+};
+
+struct CycleAveragingSettings {
+  AveragingStart start = AveragingStart::automatic;
+  double start_below = 20.0;  // x /coupling/tolerance/airload_relative
+  int min_samples = 3;        // cycles averaged before the mean's error can count as converged
+};
+
 struct CouplingSettings {
   CouplingMode mode = CouplingMode::delta_airloads;
   int max_cycles = 20;
@@ -391,6 +404,7 @@ struct CouplingSettings {
   // ... or below noise_factor x the relative standard error of c_CFD's time average, when that
   // is larger (docs/coupler.md §2.1: the residual of a noisy fixed point cannot fall below it).
   double noise_factor = 2.0;
+  CycleAveragingSettings averaging;
 };
 
 struct OutputSettings {

@@ -22,6 +22,7 @@ MeasureResult ControlsChangeMeasure::measure(const CycleMeasurements& m) const {
 }
 
 MeasureResult RelativeAirloadMeasure::measure(const CycleMeasurements& m) const {
+  if (m.averaging_active) return averaged(m);
   MeasureResult r{"airloads", relative(m.airload_residual_norm, m.airload_cfd_norm), tolerance_,
                   false, tolerance_};
   if (std::isfinite(m.airload_noise_norm) && m.airload_cfd_norm > 0.0) {
@@ -32,6 +33,18 @@ MeasureResult RelativeAirloadMeasure::measure(const CycleMeasurements& m) const 
     }
   }
   r.met = r.value <= r.tolerance;
+  return r;
+}
+
+MeasureResult RelativeAirloadMeasure::averaged(const CycleMeasurements& m) const {
+  MeasureResult r{"airloads", std::numeric_limits<double>::infinity(), tolerance_, false,
+                  tolerance_};
+  r.averaged_samples = m.averaged_samples;
+  if (std::isfinite(m.averaged_standard_error_norm))
+    r.value = relative(m.averaged_standard_error_norm, m.airload_cfd_norm);
+  if (std::isfinite(m.averaging_scatter_norm))
+    r.noise = relative(m.averaging_scatter_norm, m.airload_cfd_norm);
+  r.met = m.averaging_enough_samples && !m.averaging_trend && r.value <= tolerance_;
   return r;
 }
 

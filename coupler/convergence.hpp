@@ -34,6 +34,15 @@ struct CycleMeasurements {
   // this cycle) and of λ_CFD.
   double inflow_residual_norm = 0.0;
   double inflow_cfd_norm = 0.0;
+  // Cycle averaging (cycle_averaging.hpp), once started: the samples in the window, whether they
+  // are enough and free of a trend, and the norms of the window's scatter and of the standard
+  // error of its mean.
+  bool averaging_active = false;
+  int averaged_samples = 0;
+  bool averaging_enough_samples = false;
+  bool averaging_trend = false;
+  double averaging_scatter_norm = std::numeric_limits<double>::quiet_NaN();
+  double averaged_standard_error_norm = std::numeric_limits<double>::quiet_NaN();
 };
 
 struct MeasureResult {
@@ -46,6 +55,9 @@ struct MeasureResult {
   double tolerance_requested = 0.0;
   double noise = std::numeric_limits<double>::quiet_NaN();
   bool noise_limited = false;
+  // Airloads while the cycles are averaged: the samples in the mean (0: not averaging). The value
+  // is then the relative standard error of the mean and `noise` the relative scatter of a cycle.
+  int averaged_samples = 0;
 };
 
 class ConvergenceMeasure {
@@ -72,6 +84,11 @@ class ControlsChangeMeasure final : public ConvergenceMeasure {
 // tolerance below that could be met only by chance; k = 2 leaves room for the estimate's own
 // error (docs/coupler.md §2.1). A tolerance above k ν is unchanged. Like preCICE's relative
 // convergence measure (src/cplscheme/impl/RelativeConvergenceMeasure), with the floor added.
+//
+// While the cycles are averaged (cycle_averaging.hpp) the residual of one cycle is the CFD's
+// noise by construction; the measure is then the relative standard error of the window's mean,
+// ‖SE‖ / ‖c_CFD‖ <= tolerance (no floor: the error of the mean falls with the samples), met only
+// with at least min_samples samples and no trend in the window.
 class RelativeAirloadMeasure final : public ConvergenceMeasure {
  public:
   explicit RelativeAirloadMeasure(double tolerance, double noise_factor = 2.0)
@@ -79,6 +96,8 @@ class RelativeAirloadMeasure final : public ConvergenceMeasure {
   MeasureResult measure(const CycleMeasurements& m) const override;
 
  private:
+  MeasureResult averaged(const CycleMeasurements& m) const;
+
   double tolerance_;
   double noise_factor_;
 };

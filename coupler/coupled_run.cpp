@@ -13,6 +13,7 @@
 #include "coupler/cfd_setup.hpp"
 #include "coupler/comprehensive_setup.hpp"
 #include "coupler/convergence.hpp"
+#include "coupler/cycle_averaging.hpp"
 #include "coupler/plots.hpp"
 #include "coupler/restart_state.hpp"
 #include "coupler/rotor_report.hpp"
@@ -239,6 +240,7 @@ CoupledRunResult run_coupled(const Case& c, adapters::CfdAdapter& cfd,
   const airloads::AirloadWeights weights = coupling_airload_weights();
   const ConvergenceCriteria criteria(c.coupling);
   std::unique_ptr<Acceleration> acceleration = make_acceleration(c.coupling.acceleration);
+  CycleAveraging averaging(c.coupling.averaging, c.coupling.airload_relative_tolerance);
 
   std::vector<airloads::DiskGrid> grids;
   for (std::size_t i = 0; i < c.rotors.size(); ++i)
@@ -260,6 +262,7 @@ CoupledRunResult run_coupled(const Case& c, adapters::CfdAdapter& cfd,
       return done;
     }
     acceleration->load(state.acceleration);
+    if (!state.averaging.is_null()) averaging.load(state.averaging);
     if (const auto dir = restart_cfd_dir(out)) cfd.restore_state(*dir);
     note(observer, "resuming at cycle " + std::to_string(state.completed_cycles) + " of " +
                        std::to_string(max_cycles) + " from " + restart_dir(out).string());
@@ -392,8 +395,31 @@ CoupledRunResult run_coupled(const Case& c, adapters::CfdAdapter& cfd,
     m.airload_noise_norm = std::sqrt(noise2);
     m.inflow_residual_norm = std::sqrt(lr2);
     m.inflow_cfd_norm = std::sqrt(lc2);
+    // The plain iteration's image G^n = Δc^n + r^n, for the cycle averaging.
+    const Eigen::VectorXd x = inflow_mode ? Eigen::VectorXd() : pack(state.delta_airloads, weights);
+    const Eigen::VectorXd g = inflow_mode ? Eigen::VectorXd() : x + pack(residuals, weights);
+    if (!inflow_mode) {
+      averaging.observe(n,
+                        m.airload_cfd_norm > 0.0 ? m.airload_residual_norm / m.airload_cfd_norm
+                                                 : std::numeric_limits<double>::infinity(),
+                        g);
+      if (averaging.start_cycle() == n)
+        note(observer, "cycle " + std::to_string(n) +
+                           ": the airload residual grew at the CFD's noise; from here the "
+                           "corrections of the cycles are averaged");
+      if (averaging.trend_found())
+        note(observer, "cycle " + std::to_string(n) +
+                           ": the averaged corrections show a trend; the older half is dropped");
+      m.averaging_active = averaging.active();
+      m.averaged_samples = averaging.samples();
+      m.averaging_enough_samples = averaging.enough_samples();
+      m.averaging_trend = averaging.trend_found();
+      m.averaging_scatter_norm = averaging.scatter_norm();
+      m.averaged_standard_error_norm = averaging.standard_error_norm();
+    }
     const ConvergenceVerdict verdict = criteria.check(m);
     record.measures = verdict.measures;
+    record.averaged_samples = m.averaged_samples;
     // A CFD run stopped by its step limit returned loads that were still changing: a cycle on
     // them cannot count as converged, whatever the residuals say (issue 5: never silent).
     record.converged = verdict.converged && trimmed.converged && record.cfd_converged;
@@ -409,13 +435,17 @@ CoupledRunResult run_coupled(const Case& c, adapters::CfdAdapter& cfd,
         }
         state.coupling_inflow =
             unpack_inflow(acceleration->next(pack(used), pack(returned)), grids);
+        record.relaxation = acceleration->last_relaxation();
+        record.acceleration_columns = acceleration->columns_used();
+      } else if (averaging.active()) {
+        // Δc^{n+1} = (1/m) Σ G^j over the window (cycle_averaging.hpp): the accelerator rests.
+        state.delta_airloads = unpack(averaging.mean(), grids, weights);
+        record.relaxation = std::numeric_limits<double>::quiet_NaN();
       } else {
-        const Eigen::VectorXd x = pack(state.delta_airloads, weights);
-        const Eigen::VectorXd g = x + pack(residuals, weights);
         state.delta_airloads = unpack(acceleration->next(x, g), grids, weights);
+        record.relaxation = acceleration->last_relaxation();
+        record.acceleration_columns = acceleration->columns_used();
       }
-      record.relaxation = acceleration->last_relaxation();
-      record.acceleration_columns = acceleration->columns_used();
     } else {
       record.relaxation = std::numeric_limits<double>::quiet_NaN();
     }
@@ -429,6 +459,7 @@ CoupledRunResult run_coupled(const Case& c, adapters::CfdAdapter& cfd,
     state.trim_unknowns = trimmed.unknowns;
     state.trim_jacobian = trimmed.jacobian;
     state.acceleration = acceleration->save();
+    if (!inflow_mode) state.averaging = averaging.save();
     state.final_rotors = nlohmann::json::array();
     for (std::size_t i = 0; i < c.rotors.size(); ++i)
       state.final_rotors.push_back(rotor_report_json(c.rotors[i].geometry.name, trimmed.rotors[i]));

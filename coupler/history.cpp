@@ -146,7 +146,8 @@ nlohmann::json to_json(const CycleRecord& r) {
                         {"met", m.met},
                         {"tolerance_requested", m.tolerance_requested},
                         {"noise", number_or_null(m.noise)},
-                        {"noise_limited", m.noise_limited}});
+                        {"noise_limited", m.noise_limited},
+                        {"averaged_samples", m.averaged_samples}});
   j["measures"] = measures;
   j["trim"] = {{"converged", r.trim_converged},
                {"iterations", r.trim_iterations},
@@ -157,7 +158,8 @@ nlohmann::json to_json(const CycleRecord& r) {
               {"wall_time_s", r.cfd_wall_s},  {"message", r.cfd_message}};
   j["acceleration"] = {{"method", r.acceleration},
                        {"relaxation", number_or_null(r.relaxation)},
-                       {"columns", r.acceleration_columns}};
+                       {"columns", r.acceleration_columns},
+                       {"averaged_samples", r.averaged_samples}};
   j["coupler_overhead_s"] = r.coupler_overhead_s;
   j["cycle_wall_time_s"] = r.cycle_wall_s;
   return j;
@@ -173,11 +175,12 @@ CycleRecord cycle_record_from_json(const nlohmann::json& j) {
   for (const auto& m : j.at("measures")) {
     // Histories written before the noise floor existed: the tolerance was the requested one.
     const double tolerance = m.at("tolerance").get<double>();
-    r.measures.push_back(
-        {m.at("name").get<std::string>(),
-         number_from_json(m.at("value"), std::numeric_limits<double>::infinity()), tolerance,
-         m.at("met").get<bool>(), m.value("tolerance_requested", tolerance),
-         number_from_json(m.value("noise", nlohmann::json())), m.value("noise_limited", false)});
+    r.measures.push_back({m.at("name").get<std::string>(),
+                          number_from_json(m.at("value"), std::numeric_limits<double>::infinity()),
+                          tolerance, m.at("met").get<bool>(),
+                          m.value("tolerance_requested", tolerance),
+                          number_from_json(m.value("noise", nlohmann::json())),
+                          m.value("noise_limited", false), m.value("averaged_samples", 0)});
   }
   const auto& trim = j.at("trim");
   r.trim_converged = trim.at("converged").get<bool>();
@@ -195,6 +198,7 @@ CycleRecord cycle_record_from_json(const nlohmann::json& j) {
   r.acceleration = acc.at("method").get<std::string>();
   r.relaxation = number_from_json(acc.at("relaxation"));
   r.acceleration_columns = acc.at("columns").get<int>();
+  r.averaged_samples = acc.value("averaged_samples", 0);
   r.coupler_overhead_s = j.at("coupler_overhead_s").get<double>();
   r.cycle_wall_s = j.at("cycle_wall_time_s").get<double>();
   return r;
@@ -222,7 +226,7 @@ std::string history_csv(const std::vector<CycleRecord>& history) {
         "max_control_change_deg,converged,trim_evaluations,trim_wall_s,cfd_steps,cfd_residual,"
         "cfd_wall_s,relaxation,acceleration_columns,coupler_overhead_s,cycle_wall_s,"
         "exchange_total_CT,exchange_cfd_CT,cfd_stationary,cfd_airload_noise_relative,"
-        "cfd_CT_standard_error,airload_tolerance,airload_noise_limited\n";
+        "cfd_CT_standard_error,airload_tolerance,airload_noise_limited,averaged_samples\n";
   for (const CycleRecord& c : history) {
     const MeasureResult* controls = c.measure("controls");
     const double change_deg =
@@ -259,7 +263,7 @@ std::string history_csv(const std::vector<CycleRecord>& history) {
          << csv_number(r.exchange_cfd_CT) << ',' << (c.cfd_stationary ? 1 : 0) << ','
          << csv_number(r.cfd_airload_noise_relative) << ',' << csv_number(r.cfd_CT_standard_error)
          << ',' << csv_number(airloads ? airloads->tolerance : std::nan("")) << ','
-         << (airloads && airloads->noise_limited ? 1 : 0) << '\n';
+         << (airloads && airloads->noise_limited ? 1 : 0) << ',' << c.averaged_samples << '\n';
     }
   }
   return os.str();

@@ -72,6 +72,9 @@ struct CycleRecord {
   std::string acceleration;  // method name
   double relaxation = 0.0;   // factor applied to this cycle's residual (NaN: a quasi-Newton step)
   int acceleration_columns = 0;
+  // Cycles in the averaged correction (coupler/cycle_averaging.hpp; 0: not averaging). While
+  // averaging, the next Δc is their mean and relaxation is NaN.
+  int averaged_samples = 0;
 
   // The coupler's own time in this cycle (everything but the trim and the CFD): packing,
   // acceleration, request building and the previous cycle's restart, history, map and plot-data

@@ -81,6 +81,7 @@ nlohmann::json to_json(const RestartState& s) {
   j["trim_unknowns"] = s.trim_unknowns ? vector_to_json(*s.trim_unknowns) : nlohmann::json();
   j["trim_jacobian"] = s.trim_jacobian ? matrix_to_json(*s.trim_jacobian) : nlohmann::json();
   j["acceleration"] = s.acceleration;
+  j["averaging"] = s.averaging;
   j["history"] = history_to_json(s.history);
   j["final_rotors"] = s.final_rotors;
   j["final_trim"] = s.final_trim;
@@ -108,6 +109,7 @@ RestartState restart_state_from_json(const nlohmann::json& j) {
   if (!j.at("trim_unknowns").is_null()) s.trim_unknowns = vector_from_json(j.at("trim_unknowns"));
   if (!j.at("trim_jacobian").is_null()) s.trim_jacobian = matrix_from_json(j.at("trim_jacobian"));
   s.acceleration = j.at("acceleration");
+  s.averaging = j.value("averaging", nlohmann::json());
   s.history = history_from_json(j.at("history"));
   s.final_rotors = j.at("final_rotors");
   s.final_trim = j.at("final_trim");

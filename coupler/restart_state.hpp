@@ -52,6 +52,7 @@ struct RestartState {
   std::optional<Eigen::VectorXd> trim_unknowns;
   std::optional<Eigen::MatrixXd> trim_jacobian;
   nlohmann::json acceleration;  // Acceleration::save()
+  nlohmann::json averaging;     // CycleAveraging::save(); null in inflow coupling
   std::vector<CycleRecord> history;
   // The run's result as of the last cycle: rotor reports (rotor_report_json) and the trim block.
   nlohmann::json final_rotors = nlohmann::json::array();

@@ -218,6 +218,9 @@ TEST(CaseLoading, FullCaseReadsEveryOption) {
   EXPECT_EQ(c.coupling.acceleration.reused_cycles, 2);
   EXPECT_DOUBLE_EQ(c.coupling.acceleration.filter_limit, 1e-3);
   EXPECT_DOUBLE_EQ(c.coupling.controls_tolerance_rad, 0.02 * rad_per_deg);
+  EXPECT_EQ(c.coupling.averaging.start, AveragingStart::automatic);
+  EXPECT_DOUBLE_EQ(c.coupling.averaging.start_below, 30.0);
+  EXPECT_EQ(c.coupling.averaging.min_samples, 4);
   EXPECT_TRUE(c.output.write_vtk);
 }
 
@@ -437,6 +440,10 @@ TEST(CaseErrors, CrossSectionRules) {
                "/comprehensive", "{\"inflow\":\"external\"}",
                "an inflow model other than \"external\", or coupling mode \"inflow\" (the "
                "external inflow map comes from the CFD through inflow coupling)");
+  // Averaging is of delta airloads.
+  document = json::parse(read_file(inflow_case));
+  document["coupling"]["averaging"] = {{"start", "auto"}};
+  EXPECT_EQ(case_error(document.dump(), inflow_case).location(), "/coupling/averaging");
 }
 
 TEST(CaseErrors, BodiesAreCheckedShapeByShape) {

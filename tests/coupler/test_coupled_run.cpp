@@ -407,6 +407,52 @@ TEST(CoupledRun, ANoisyStationaryCfdConvergesOnItsNoiseFloorOnlyWhenItReportsThe
   }
 }
 
+TEST(CoupledRun, AnUnreportedCycleToCycleNoiseIsAveragedOverCyclesToTheFixedPoint) {
+  // The LBM's failure at 24 cells/R (docs/coupler.md §2.2): consecutive CFD runs differ by more
+  // than any error the CFD reports. Here c_CFD carries a fresh 3e-3 relative error every run and
+  // reports none, so there is no floor; the tolerance 2e-3 is below one cycle's noise. With the
+  // averaging ("auto") the residual's first growth starts it, Δc becomes the mean of the cycles'
+  // corrections and the run converges once the mean's standard error is below 2e-3 (3 samples:
+  // 3e-3 / √3 = 1.7e-3), at the collective of the noise-free fixed point (the map's noise
+  // averages out of C_T: 3e-3 over 3 x 24 x 16 entries moves the collective by < 1e-3 deg, the
+  // bound below is the controls tolerance). With "never" it cannot converge.
+  std::string text = case_text("iqn-ils", 15);
+  const std::string strict = R"("controls_deg": 1e-5, "airload_relative": 1e-6})";
+  for (const std::string start : {"auto", "never"}) {
+    std::string t = text;
+    t.replace(t.find(strict), strict.size(),
+              R"("controls_deg": 0.01, "airload_relative": 2e-3}, "averaging": {"start": ")" +
+                  start + R"("})");
+    const fs::path out = scratch("averaging-" + start);
+    const coupler::Case c = coupler::parse_case(t, case_path);
+    MomentumCfd cfd;
+    cfd.add_noise(3e-3, false);
+    const coupler::CoupledRunResult r = coupler::run_coupled(c, cfd, options_for(out, t));
+    const coupler::CycleRecord& last = r.history.back();
+    const coupler::MeasureResult* airloads = last.measure("airloads");
+    ASSERT_NE(airloads, nullptr);
+    if (start == "auto") {
+      ASSERT_TRUE(r.converged) << r.stop_reason;
+      EXPECT_GE(last.averaged_samples, 3);
+      EXPECT_EQ(airloads->averaged_samples, last.averaged_samples);
+      EXPECT_NEAR(airloads->noise, 3e-3, 5e-4);  // the scatter of one cycle, as injected
+      EXPECT_NEAR(airloads->value, airloads->noise / std::sqrt(last.averaged_samples), 1e-15);
+      EXPECT_LE(airloads->value, 2e-3);
+      EXPECT_GT(last.rotors[0].airload_residual_relative, 2e-3);  // one cycle: still the noise
+      EXPECT_NEAR(final_collective_rad(r), direct_fixed_point_collective(c, 0, 0.00459),
+                  0.01 * rad_per_deg);
+      const auto history = nlohmann::json::parse(airloads::read_text_file(out / "history.json"));
+      EXPECT_EQ(history.at("history").back().at("acceleration").at("averaged_samples").get<int>(),
+                last.averaged_samples);
+    } else {
+      EXPECT_FALSE(r.converged);
+      EXPECT_EQ(r.cycles, 15);
+      EXPECT_EQ(last.averaged_samples, 0);
+    }
+    fs::remove_all(out);
+  }
+}
+
 TEST(CoupledRun, EveryMethodConvergesAndIqnIlsIsNotSlowerThanPlainIteration) {
   std::map<std::string, int> cycles;
   for (const std::string method : {"none", "constant", "aitken", "iqn-ils"}) {
@@ -501,6 +547,42 @@ TEST(CoupledRun, ResumeAfterACfdCrashInsideACycleEndsWithTheSameResult) {
   MomentumCfd fresh;
   expect_same_run(uninterrupted.result,
                   coupler::run_coupled(c, fresh, options_for(cut, text, true)));
+  fs::remove_all(full);
+  fs::remove_all(cut);
+}
+
+TEST(CoupledRun, ResumeWhileAveragingEndsWithTheSameResult) {
+  // The window's samples are part of the restart: a run stopped in the averaging phase resumes
+  // bit for bit.
+  std::string text = case_text("iqn-ils", 15);
+  const std::string strict = R"("controls_deg": 1e-5, "airload_relative": 1e-6})";
+  text.replace(
+      text.find(strict), strict.size(),
+      R"("controls_deg": 1e-4, "airload_relative": 2e-3}, "averaging": {"min_samples": 5})");
+  const coupler::Case c = coupler::parse_case(text, case_path);
+  const fs::path full = scratch("avg-full"), cut = scratch("avg-cut");
+  MomentumCfd a;
+  a.add_noise(3e-3, false);
+  const coupler::CoupledRunResult uninterrupted =
+      coupler::run_coupled(c, a, options_for(full, text));
+  ASSERT_TRUE(uninterrupted.converged) << uninterrupted.stop_reason;
+  const int stop_after = uninterrupted.cycles - 2;
+  ASSERT_GT(uninterrupted.history.at(static_cast<std::size_t>(stop_after)).averaged_samples, 1);
+  {
+    MomentumCfd b;
+    b.add_noise(3e-3, false);
+    coupler::CoupledRunObserver stop;
+    stop.cycle_done = [&](const coupler::CycleRecord& r, int) {
+      if (r.cycle == stop_after) throw std::runtime_error("interrupted");
+    };
+    EXPECT_THROW(coupler::run_coupled(c, b, options_for(cut, text), stop), std::runtime_error);
+  }
+  MomentumCfd fresh;
+  fresh.add_noise(3e-3, false);
+  const coupler::CoupledRunResult resumed =
+      coupler::run_coupled(c, fresh, options_for(cut, text, true));
+  expect_same_run(uninterrupted, resumed);
+  EXPECT_EQ(final_collective_rad(uninterrupted), final_collective_rad(resumed));
   fs::remove_all(full);
   fs::remove_all(cut);
 }
