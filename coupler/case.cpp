@@ -888,6 +888,32 @@ std::vector<BodySettings> read_bodies(JsonObjectReader& cfd, WallKey wall_key) {
   return bodies;
 }
 
+// The disk's smoothing as lengths in R instead of cells (both solvers): the same filtered disk at
+// every resolution, so that a grid study converges to one problem (docs/grid-convergence.md; the
+// practice of AMR-Wind's actuator epsilon, given in metres). 0: in cells, as before.
+// A force layer thinner than half a cell is not resolved (the FV's and LBM's spreading limit).
+void check_kernel_resolved(JsonObjectReader& in, double kernel_width_R, int cells_per_radius,
+                           const std::string& which) {
+  const double least_R = 0.5 / cells_per_radius;
+  if (kernel_width_R > 0.0 && kernel_width_R < least_R)
+    in.fail("kernel_width_R",
+            "at least half a cell across the disk: >= " + round_trip_text(least_R) + " R at " +
+                std::to_string(cells_per_radius) + " " + which);
+}
+
+void read_disk_smoothing(JsonObjectReader& in, double& kernel_width_R, double& edge_ramp_R) {
+  if (in.has("kernel_width_R"))
+    in.forbid("kernel_width_cells", "kernel_width_R gives the width (give one of the two)");
+  kernel_width_R = in.maybe_number("kernel_width_R", Range::open_closed(0.0, 0.5), "R",
+                                   "Gaussian width of the disk force layer in rotor radii, the "
+                                   "same at every resolution (instead of kernel_width_cells)")
+                       .value_or(0.0);
+  edge_ramp_R = in.maybe_number("edge_ramp_R", Range::open_closed(0.0, 0.5), "R",
+                                "width of the load's radial ramp at the root and tip in rotor "
+                                "radii; default one cell")
+                    .value_or(0.0);
+}
+
 LbmSettings read_lbm(JsonObjectReader in) {
   LbmSettings s;
   s.cells_per_radius = static_cast<int>(in.optional_integer(
@@ -910,6 +936,7 @@ LbmSettings read_lbm(JsonObjectReader in) {
   // edgewise flow (mu 0.3: -10 % of Glauert at 1.5 cells, -5 % at 0.75; docs/lbm.md).
   s.kernel_width_cells = in.optional_number("kernel_width_cells", 0.75, Range::closed(0.5, 4.0),
                                             "cells", "Gaussian width of the disk force layer");
+  read_disk_smoothing(in, s.kernel_width_R, s.edge_ramp_R);
   // tau close to 1/2 is the low viscosity a rotor wake needs; the regularized collision with the
   // subgrid model stays stable there (docs/lbm.md). Above 2 the flow is a creeping flow.
   s.relaxation_time = in.optional_number("relaxation_time", 0.51, Range::open_closed(0.5, 2.0), "-",
@@ -953,6 +980,8 @@ LbmSettings read_lbm(JsonObjectReader in) {
               "no refinement in a case with bodies (solid bodies with grid refinement are not "
               "supported yet)");
   }
+  check_kernel_resolved(in, s.kernel_width_R, s.cells_per_radius << s.refinement_levels,
+                        "cells per radius on the finest level");
   in.finish();
   return s;
 }
@@ -1024,6 +1053,7 @@ FvSettings read_fv(JsonObjectReader in) {
                        names(pressure_velocity_couplings), "pressure-velocity coupling");
   s.kernel_width_cells = in.optional_number("kernel_width_cells", 1.0, Range::closed(0.5, 4.0),
                                             "cells", "Gaussian width of the disk force layer");
+  read_disk_smoothing(in, s.kernel_width_R, s.edge_ramp_R);
   s.disk_band_cells_per_radius = static_cast<int>(in.optional_integer(
       "disk_band_cells_per_radius", 0, IntegerRange::closed(0, 4096),
       "refinement band across each disk plane: cells per radius along the disk normal (0: no "
@@ -1036,6 +1066,11 @@ FvSettings read_fv(JsonObjectReader in) {
             "0 (no band) or an integer > cells_per_radius = " + std::to_string(s.cells_per_radius) +
                 " (the band is finer than the grid)");
   }
+  if (s.disk_band_cells_per_radius > 0)
+    check_kernel_resolved(in, s.kernel_width_R, s.disk_band_cells_per_radius,
+                          "cells per radius across the disk (disk_band_cells_per_radius)");
+  else
+    check_kernel_resolved(in, s.kernel_width_R, s.cells_per_radius, "cells per radius");
   s.reynolds_number =
       in.optional_number("reynolds_number", 100.0, Range::open_closed(0.0, 1e6), "-",
                          "effective Reynolds number V_ref R / nu of the laminar solve");

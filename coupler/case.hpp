@@ -289,7 +289,11 @@ struct LbmSettings {
   long long max_steps = 100000;
   Precision precision = Precision::double_precision;
   double kernel_width_cells = 1.5;  // Gaussian width of the disk source
-  double relaxation_time = 0.51;    // tau; lattice viscosity (tau - 1/2)/3
+  // > 0: the width and the root and tip ramp of the disk's load in R instead of cells (0: the
+  // width in cells above, a one-cell ramp).
+  double kernel_width_R = 0.0;
+  double edge_ramp_R = 0.0;
+  double relaxation_time = 0.51;  // tau; lattice viscosity (tau - 1/2)/3
   double smagorinsky_constant = 0.1;
   LbmBoundaries boundaries = LbmBoundaries::free_air;
   // Each must contain at least one lattice cell centre, which the LBM checks when it builds its
@@ -318,6 +322,8 @@ struct FvSettings {
   // 1 cell: the thinnest layer that stays smooth on the FV grid; thicker layers lower the
   // forward-flight inflow (a stack of thin disks induces less, docs/fv.md).
   double kernel_width_cells = 1.0;
+  double kernel_width_R = 0.0;  // > 0: as LbmSettings
+  double edge_ramp_R = 0.0;
   // Band of finer cells across each disk plane (fv::DiskFlowSettings): the thin force layer an
   // edgewise disk needs in forward flight (docs/fv.md "Forward flight"); 0: none.
   int disk_band_cells_per_radius = 0;

@@ -120,6 +120,14 @@ DomainBoundaries solver_boundaries(LbmBoundaries boundaries) {
   }
   return DomainBoundaries::free_air;
 }
+// The radius that cells_per_radius and the disk smoothing in R refer to: both solvers scale
+// their cells to the largest rotor.
+double largest_radius_m(const Case& c) {
+  double r = 0.0;
+  for (const RotorDefinition& rotor : c.rotors)
+    r = std::max(r, rotor.geometry.radius_m);
+  return r;
+}
 }  // namespace
 
 adapters::LbmAdapterSettings lbm_adapter_settings(const Case& c, lbm::DiskLoadMode mode) {
@@ -136,6 +144,8 @@ adapters::LbmAdapterSettings lbm_adapter_settings(const Case& c, lbm::DiskLoadMo
   f.precision =
       s.precision == Precision::single_precision ? lbm::Precision::Float : lbm::Precision::Double;
   f.kernel_width_cells = s.kernel_width_cells;
+  f.kernel_width_m = s.kernel_width_R * largest_radius_m(c);
+  f.edge_ramp_m = s.edge_ramp_R * largest_radius_m(c);
   f.tip_treatment = c.cfd.tip_treatment;
   f.sponge_cells = s.sponge_cells;
   f.sponge_strength = s.sponge_strength;
@@ -197,6 +207,8 @@ adapters::FvAdapterSettings fv_adapter_settings(const Case& c, fv::DiskLoadMode 
   f.steady_tolerance = s.steady_tolerance;
   f.max_iterations = s.max_iterations;
   f.kernel_width_cells = s.kernel_width_cells;
+  f.kernel_width_m = s.kernel_width_R * largest_radius_m(c);
+  f.edge_ramp_m = s.edge_ramp_R * largest_radius_m(c);
   f.disk_band_cells_per_radius = s.disk_band_cells_per_radius;
   f.disk_band_half_width_R = s.disk_band_half_width_R;
   f.reynolds_number = s.reynolds_number;

@@ -85,6 +85,7 @@ void check_settings(const DiskFlowSettings& s) {
     bad_setting("kernel_width_cells", s.kernel_width_cells, "in [0.5, 4] (1-2 usual)");
   if (!(s.kernel_width_m >= 0.0))
     bad_setting("kernel_width_m", s.kernel_width_m, ">= 0 (0: kernel_width_cells decides)");
+  if (!(s.edge_ramp_m >= 0.0)) bad_setting("edge_ramp_m", s.edge_ramp_m, ">= 0 (0: one cell)");
   if (!(s.steady_tolerance > 0.0)) bad_setting("steady_tolerance", s.steady_tolerance, "> 0");
   if (!(s.disk_steady_tolerance > 0.0))
     bad_setting("disk_steady_tolerance", s.disk_steady_tolerance, "> 0");
@@ -298,7 +299,7 @@ DiskFlowRun ActuatorDiskFlow::run(const std::vector<airloads::RotorDiskState>& r
       const airloads::HubFrame frame = st.hub_frame();
       airloads::DiskSpreading spreading;
       spreading.width_m = kernel_width_m();
-      spreading.ramp_m = spacing;
+      spreading.ramp_m = settings_.edge_ramp_m > 0.0 ? settings_.edge_ramp_m : spacing;
       spreading.root_m = st.grid.root_r_R() * st.geometry.radius_m;
       spreading.tip_m = st.grid.tip_r_R() * st.geometry.radius_m;
       rn = RotorNodes{};

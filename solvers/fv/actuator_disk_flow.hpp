@@ -83,6 +83,8 @@ struct DiskFlowSettings {
   // source stays the same body of force when the grid is refined (grid studies); it must be at
   // least half a cell across the disk (0.5 h, or 0.5 h_band with a band below).
   double kernel_width_m = 0.0;
+  // > 0: the radial ramp of the load at the root and tip in metres; 0: one in-plane cell (h).
+  double edge_ramp_m = 0.0;
   // > 0: a refinement band across every disk, cells of R / disk_band_cells_per_radius along the
   // grid axis closest to the disk normal over +-(disk_band_half_width_R R + the disk's extent
   // along that axis from its tilt) about the hub, growing by growth_ratio back to h outside

@@ -62,6 +62,10 @@ void validate(const DiskFlowSettings& s) {
   if (!(s.kernel_width_cells >= 0.5 && s.kernel_width_cells <= 4.0))
     bad_setting("kernel_width_cells", round_trip_text(s.kernel_width_cells),
                 "0.5 to 4 cells (1-2 usual)");
+  if (!(s.kernel_width_m >= 0.0))
+    bad_setting("kernel_width_m", round_trip_text(s.kernel_width_m), ">= 0 (0: in cells)");
+  if (!(s.edge_ramp_m >= 0.0))
+    bad_setting("edge_ramp_m", round_trip_text(s.edge_ramp_m), ">= 0 (0: one cell)");
   if (s.sponge_cells < 0) bad_setting("sponge_cells", std::to_string(s.sponge_cells), ">= 0");
   if (!(s.sponge_strength > 0.0 && s.sponge_strength <= 1.0))
     bad_setting("sponge_strength", round_trip_text(s.sponge_strength), "0 < strength <= 1");
@@ -207,12 +211,17 @@ Vec3 to_vec3(const Eigen::Vector3d& v) {
 }
 
 // The disk's spreading on cells of size dx_l: a Gaussian of kernel_width_cells across the disk
-// and a one-cell radial ramp at root and tip (airloads/actuator_disk.hpp).
+// and a one-cell radial ramp at root and tip (airloads/actuator_disk.hpp), or the widths in
+// metres the settings give.
 airloads::DiskSpreading disk_spreading(const DiskFlowSettings& s,
                                        const airloads::RotorDiskState& st, double dx_l) {
   airloads::DiskSpreading spreading;
-  spreading.width_m = s.kernel_width_cells * dx_l;
-  spreading.ramp_m = dx_l;
+  spreading.width_m = s.kernel_width_m > 0.0 ? s.kernel_width_m : s.kernel_width_cells * dx_l;
+  if (spreading.width_m < 0.5 * dx_l)
+    bad_setting("kernel_width_m", round_trip_text(s.kernel_width_m),
+                ">= half a cell of the level the disk is spread on (" +
+                    round_trip_text(0.5 * dx_l) + " m): a thinner force layer is not resolved");
+  spreading.ramp_m = s.edge_ramp_m > 0.0 ? s.edge_ramp_m : dx_l;
   spreading.root_m = st.grid.root_r_R() * st.geometry.radius_m;
   spreading.tip_m = st.grid.tip_r_R() * st.geometry.radius_m;
   return spreading;

@@ -112,6 +112,13 @@ struct DiskFlowSettings {
   // effect): at 16 cells per radius the mean inflow at mu = 0.3 fell 10 % below Glauert with
   // w = 1.5 and 5 % with w = 0.75 (docs/lbm.md "Forward flight"), so the default is 0.75.
   double kernel_width_cells = 0.75;
+  // > 0: the width in metres instead (kernel_width_cells is then ignored), so that the spread
+  // disk stays the same body of force when the lattice is refined (grid studies); at least half
+  // a cell of the finest level.
+  double kernel_width_m = 0.0;
+  // > 0: the radial ramp of the load at the root and tip in metres; 0: one cell of the level the
+  // disk is spread on.
+  double edge_ramp_m = 0.0;
   int sponge_cells = 0;  // 0: auto, max(16, cells_per_radius / 2) (SpongeLayer defaults)
   double sponge_strength = 0.2;
   double steady_tolerance = 1e-4;  // std / |mean| of every disk quantity over the window

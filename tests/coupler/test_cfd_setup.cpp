@@ -240,6 +240,49 @@ TEST(CfdSetup, LbmRefinementKeysReachTheFlowAndBadOnesNameTheirPointer) {
               "/cfd/lbm/refinement");
 }
 
+TEST(CfdSetup, TheDiskSmoothingInRadiiBecomesMetresOfTheLargestRotor) {
+  // case_text's rotor has R = 1.143 m.
+  const Case lbm = parse(
+      case_text("cosine", R"({"solver": "lbm", "lbm": {"cells_per_radius": 8, "kernel_width_R": 0.1,
+      "edge_ramp_R": 0.125}})"));
+  const lbm::DiskFlowSettings l = lbm_adapter_settings(lbm, lbm::DiskLoadMode::blade_element).flow;
+  EXPECT_DOUBLE_EQ(l.kernel_width_m, 0.1 * 1.143);
+  EXPECT_DOUBLE_EQ(l.edge_ramp_m, 0.125 * 1.143);
+  const Case fv = parse(
+      case_text("cosine", R"({"solver": "fv", "fv": {"cells_per_radius": 8, "kernel_width_R": 0.1,
+      "edge_ramp_R": 0.125}})"));
+  const fv::DiskFlowSettings f = fv_adapter_settings(fv, fv::DiskLoadMode::uniform_thrust).flow;
+  EXPECT_DOUBLE_EQ(f.kernel_width_m, 0.1 * 1.143);
+  EXPECT_DOUBLE_EQ(f.edge_ramp_m, 0.125 * 1.143);
+  // The defaults stay in cells.
+  const lbm::DiskFlowSettings d =
+      lbm_adapter_settings(parse(case_text("cosine", R"({"solver": "lbm"})")),
+                           lbm::DiskLoadMode::blade_element)
+          .flow;
+  EXPECT_EQ(d.kernel_width_m, 0.0);
+  EXPECT_EQ(d.edge_ramp_m, 0.0);
+  // Both widths given, or a layer thinner than half a cell of the finest level: errors at the key.
+  auto location = [&](const std::string& cfd) {
+    try {
+      parse(case_text("cosine", cfd));
+    } catch (const CaseError& e) {
+      return e.location();
+    }
+    return std::string("accepted");
+  };
+  EXPECT_EQ(
+      location(R"({"solver": "lbm", "lbm": {"kernel_width_cells": 1, "kernel_width_R": 0.1}})"),
+      "/cfd/lbm/kernel_width_cells");
+  EXPECT_EQ(
+      location(R"({"solver": "lbm", "lbm": {"cells_per_radius": 8, "kernel_width_R": 0.05}})"),
+      "/cfd/lbm/kernel_width_R");
+  EXPECT_EQ(location(R"({"solver": "lbm", "lbm": {"cells_per_radius": 8, "kernel_width_R": 0.05,
+      "refinement": {"levels": 1}}})"),
+            "accepted");  // 0.8 cells of the 16-cell finest level
+  EXPECT_EQ(location(R"({"solver": "fv", "fv": {"cells_per_radius": 8, "kernel_width_R": 0.05}})"),
+            "/cfd/fv/kernel_width_R");
+}
+
 TEST(CfdSetup, FvAdapterSettingsCarryTheSolverKeys) {
   const Case c = parse(case_text("cosine", R"({"solver": "fv", "fv": {"reynolds_number": 250,
       "convection": "upwind", "smagorinsky_constant": 0.17,

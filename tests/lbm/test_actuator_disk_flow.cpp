@@ -324,6 +324,58 @@ TEST(ActuatorDiskFlow, BadInputsAreInputErrors) {
   EXPECT_THROW(flow.run({}, DiskLoadMode::uniform_thrust), LbmInputError);
 }
 
+// Force-weighted standard deviation of the applied force along z (the disk normal in hover), in
+// metres: the thickness of the spread disk as the fluid receives it.
+double force_layer_thickness_m(const ActuatorDiskFlow& flow) {
+  double w = 0.0, wz = 0.0, wzz = 0.0;
+  for (const CellForce& f : flow.lattice().level(0).forces()) {
+    const double z = flow.units().dx_m() * f.cell[2];
+    w += f.force[2];
+    wz += f.force[2] * z;
+    wzz += f.force[2] * z * z;
+  }
+  return std::sqrt(wzz / w - (wz / w) * (wz / w));
+}
+
+TEST(ActuatorDiskFlow, AKernelWidthInMetresIsTheSameForceLayerOnEveryLattice) {
+  // kernel_width_m = 0.25 R: 1.5 cells at 6 cells/R, 3 at 12. The fluid receives a Gaussian
+  // layer of standard deviation 0.25 R on both (cut at 3 widths: 0.986 of it), where the width
+  // in cells gives a layer half as thick on the finer lattice. Tolerance 2 %: the Gaussian
+  // sampled at 1.5 cells per width has a second moment within 0.3 % of the continuous one; the
+  // rest is the cut and the rounding of the layer's extent to cells.
+  const auto g = rectangular_rotor(kR, 4, 0.08);
+  const auto state = disk_state(g, small_grid(), kOmega, kThrust);
+  std::array<double, 2> metres{}, cells{};
+  for (int k = 0; k < 2; ++k) {
+    DiskFlowSettings s = small_settings();
+    s.cells_per_radius = 6 * (k + 1);
+    s.sponge_cells = 3 * (k + 1);
+    s.max_steps = 2;
+    s.kernel_width_m = 0.25 * kR;
+    ActuatorDiskFlow flow(s, sea_level(), {g}, {kThrust});
+    flow.run({state}, DiskLoadMode::uniform_thrust);
+    metres[static_cast<std::size_t>(k)] = force_layer_thickness_m(flow);
+    s.kernel_width_m = 0.0;
+    s.kernel_width_cells = 1.5;
+    ActuatorDiskFlow in_cells(s, sea_level(), {g}, {kThrust});
+    in_cells.run({state}, DiskLoadMode::uniform_thrust);
+    cells[static_cast<std::size_t>(k)] = force_layer_thickness_m(in_cells);
+  }
+  EXPECT_NEAR(metres[0], 0.986 * 0.25 * kR, 0.02 * 0.25 * kR);
+  EXPECT_NEAR(metres[1], metres[0], 0.02 * metres[0]);
+  EXPECT_NEAR(cells[1] / cells[0], 0.5, 0.02);
+  // Thinner than half a cell of the lattice it is spread on: an input error naming the member.
+  DiskFlowSettings thin = small_settings();
+  thin.kernel_width_m = 0.05 * kR;  // 0.3 cells at 6 cells/R
+  ActuatorDiskFlow flow(thin, sea_level(), {g}, {kThrust});
+  try {
+    flow.run({state}, DiskLoadMode::uniform_thrust);
+    FAIL() << "a force layer of 0.3 cells was accepted";
+  } catch (const LbmInputError& e) {
+    EXPECT_NE(std::string(e.what()).find("kernel_width_m"), std::string::npos) << e.what();
+  }
+}
+
 // A refined lattice around the disk: level 0 at 6 cells per radius, one level (12 cells per
 // radius) over 3 x 3 x 1.5 R around the hub.
 DiskFlowSettings refined_settings() {
