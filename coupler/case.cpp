@@ -941,6 +941,16 @@ LbmSettings read_lbm(JsonObjectReader in) {
   // subgrid model stays stable there (docs/lbm.md). Above 2 the flow is a creeping flow.
   s.relaxation_time = in.optional_number("relaxation_time", 0.51, Range::open_closed(0.5, 2.0), "-",
                                          "relaxation time tau; lattice viscosity (tau - 1/2)/3");
+  // The viscosity as a physical figure instead: a finer lattice then solves the same flow
+  // (docs/grid-convergence.md); tau follows from the lattice's velocity scale (lbm/units.hpp).
+  if (in.has("reynolds_number"))
+    in.forbid("relaxation_time", "reynolds_number sets it (give one of the two)");
+  s.reynolds_number =
+      in.maybe_number(
+            "reynolds_number", Range::open_closed(0.0, 1e6), "-",
+            "effective Reynolds number (V + v_h) R / nu of the lattice (V: wind speed), the "
+            "same at every resolution (instead of relaxation_time)")
+          .value_or(0.0);
   s.smagorinsky_constant =
       in.optional_number("smagorinsky_constant", 0.1, Range::closed(0.0, 0.5), "-",
                          "Smagorinsky constant C_s of the subgrid model (0: off)");

@@ -294,6 +294,7 @@ struct LbmSettings {
   double kernel_width_R = 0.0;
   double edge_ramp_R = 0.0;
   double relaxation_time = 0.51;  // tau; lattice viscosity (tau - 1/2)/3
+  double reynolds_number = 0.0;   // > 0: (|V_inf| + v_h) R / nu sets tau instead
   double smagorinsky_constant = 0.1;
   LbmBoundaries boundaries = LbmBoundaries::free_air;
   // Each must contain at least one lattice cell centre, which the LBM checks when it builds its

@@ -140,6 +140,7 @@ adapters::LbmAdapterSettings lbm_adapter_settings(const Case& c, lbm::DiskLoadMo
   f.boundaries = solver_boundaries<lbm::DomainBoundaries>(s.boundaries);
   f.max_lattice_velocity = s.max_lattice_velocity;
   f.relaxation_time = s.relaxation_time;
+  f.reynolds_number = s.reynolds_number;
   f.smagorinsky_constant = s.smagorinsky_constant;
   f.precision =
       s.precision == Precision::single_precision ? lbm::Precision::Float : lbm::Precision::Double;

@@ -62,6 +62,9 @@ void validate(const DiskFlowSettings& s) {
   if (!(s.kernel_width_cells >= 0.5 && s.kernel_width_cells <= 4.0))
     bad_setting("kernel_width_cells", round_trip_text(s.kernel_width_cells),
                 "0.5 to 4 cells (1-2 usual)");
+  if (!(s.reynolds_number >= 0.0) || !std::isfinite(s.reynolds_number))
+    bad_setting("reynolds_number", round_trip_text(s.reynolds_number),
+                ">= 0 (0: relaxation_time decides)");
   if (!(s.kernel_width_m >= 0.0))
     bad_setting("kernel_width_m", round_trip_text(s.kernel_width_m), ">= 0 (0: in cells)");
   if (!(s.edge_ramp_m >= 0.0))
@@ -163,6 +166,23 @@ double largest_radius(const std::vector<airloads::RotorGeometry>& rotors) {
   return r;
 }
 
+// tau of the outer lattice for the Reynolds number V_ref R / nu_eff with V_ref = |V_inf| + v_h
+// (the finite-volume solver's reference, fv/actuator_disk_flow.hpp): nu_eff = nu_lat dx^2 / dt
+// with dt = u_lat dx / u_ref (units.hpp) gives nu_lat = (V_ref / u_ref) (R / dx) u_lat / Re.
+double relaxation_time_for(const DiskFlowSettings& s, const UnitInputs& u) {
+  const double v_ref = u.wind_speed_m_s + u.induced_velocity_m_s;
+  const double u_ref = u.wind_speed_m_s + 2.0 * u.induced_velocity_m_s;
+  if (!(u_ref > 0.0)) return s.relaxation_time;  // UnitConversion reports the missing scale
+  const double tau =
+      0.5 + 3.0 * (v_ref / u_ref) * s.cells_per_radius * s.max_lattice_velocity / s.reynolds_number;
+  if (!(tau <= 2.0))
+    bad_setting("reynolds_number", round_trip_text(s.reynolds_number),
+                "a Reynolds number that gives a relaxation time <= 2 (it gives " +
+                    round_trip_text(tau) + " at " + std::to_string(s.cells_per_radius) +
+                    " cells per radius: a creeping flow)");
+  return tau;
+}
+
 UnitConversion make_units(const DiskFlowSettings& s, const airloads::FlowConditions& c,
                           const std::vector<airloads::RotorGeometry>& rotors,
                           const std::vector<double>& thrust_estimate_N) {
@@ -187,7 +207,7 @@ UnitConversion make_units(const DiskFlowSettings& s, const airloads::FlowConditi
             std::fabs(thrust_estimate_N[n]), rotors[n].disk_area_m2(), c.atmosphere.density_kg_m3));
   }
   u.max_lattice_velocity = s.max_lattice_velocity;
-  u.relaxation_time = s.relaxation_time;
+  u.relaxation_time = s.reynolds_number > 0.0 ? relaxation_time_for(s, u) : s.relaxation_time;
   u.smagorinsky_constant = s.smagorinsky_constant;
   u.density_kg_m3 = c.atmosphere.density_kg_m3;
   u.speed_of_sound_m_s = c.atmosphere.speed_of_sound_m_s;
@@ -277,7 +297,7 @@ ActuatorDiskFlow::ActuatorDiskFlow(const DiskFlowSettings& settings,
   SolverConfig config;
   config.size = size;
   config.precision = settings.precision;
-  config.relaxation_time = settings.relaxation_time;
+  config.relaxation_time = units_.inputs().relaxation_time;
   config.smagorinsky_constant = settings.smagorinsky_constant;
   config.threads = settings.threads;
   const Vec3 inflow = to_vec3(conditions.wind_m_s * (units_.dt_s() / dx));

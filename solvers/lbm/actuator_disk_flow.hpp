@@ -105,6 +105,10 @@ struct DiskFlowSettings {
   // tau of level 0; lattice viscosity (tau - 1/2)/3. With refinement level l has
   // 1/2 + 2^l (tau - 1/2): the same physical viscosity on every level (refinement.hpp).
   double relaxation_time = 0.505;
+  // > 0: the effective Reynolds number V_ref R / nu_eff (V_ref = |V_inf| + v_h, as the FV's)
+  // sets the relaxation time instead, so that the physical viscosity stays the same when the
+  // lattice is refined: tau = 1/2 + 3 (V_ref / u_ref) cells_per_radius u_lat / Re (units.hpp).
+  double reynolds_number = 0.0;
   double smagorinsky_constant = 0.1;
   Precision precision = Precision::Double;
   // Gaussian width w of the disk-normal spreading. The spread disk is a stack of thin disks,

@@ -281,6 +281,13 @@ TEST(CfdSetup, TheDiskSmoothingInRadiiBecomesMetresOfTheLargestRotor) {
             "accepted");  // 0.8 cells of the 16-cell finest level
   EXPECT_EQ(location(R"({"solver": "fv", "fv": {"cells_per_radius": 8, "kernel_width_R": 0.05}})"),
             "/cfd/fv/kernel_width_R");
+  // The LBM's viscosity as a Reynolds number, or as tau, not both.
+  const Case re =
+      parse(case_text("cosine", R"({"solver": "lbm", "lbm": {"reynolds_number": 180}})"));
+  EXPECT_EQ(lbm_adapter_settings(re, lbm::DiskLoadMode::blade_element).flow.reynolds_number, 180.0);
+  EXPECT_EQ(
+      location(R"({"solver": "lbm", "lbm": {"reynolds_number": 180, "relaxation_time": 0.51}})"),
+      "/cfd/lbm/relaxation_time");
 }
 
 TEST(CfdSetup, FvAdapterSettingsCarryTheSolverKeys) {

@@ -376,6 +376,33 @@ TEST(ActuatorDiskFlow, AKernelWidthInMetresIsTheSameForceLayerOnEveryLattice) {
   }
 }
 
+TEST(ActuatorDiskFlow, AReynoldsNumberKeepsThePhysicalViscosityOnEveryLattice) {
+  // Hover: V_ref = v_h, u_ref = 2 v_h, so tau = 1/2 + 3 x 0.5 x cells x u_lat / Re; Re 180 at 6
+  // and 12 cells/R with u_lat 0.1 gives tau 0.505 and 0.51, and the same nu_eff = V_ref R / Re.
+  const auto g = rectangular_rotor(kR, 4, 0.08);
+  std::array<double, 2> nu{};
+  for (int k = 0; k < 2; ++k) {
+    DiskFlowSettings s = small_settings();
+    s.cells_per_radius = 6 * (k + 1);
+    s.reynolds_number = 180.0;
+    const ActuatorDiskFlow flow(s, sea_level(), {g}, {kThrust});
+    const double v_h = flow.units().inputs().induced_velocity_m_s;
+    EXPECT_NEAR(flow.units().inputs().relaxation_time, 0.5 + 0.005 * (k + 1), 1e-15);
+    nu[static_cast<std::size_t>(k)] = flow.units().effective_viscosity_m2_s();
+    EXPECT_NEAR(nu[static_cast<std::size_t>(k)], v_h * kR / 180.0, 1e-12 * v_h * kR);
+  }
+  EXPECT_NEAR(nu[1], nu[0], 1e-12 * nu[0]);
+  // One that needs tau > 2 (a creeping flow) is an input error naming the member.
+  DiskFlowSettings slow = small_settings();
+  slow.reynolds_number = 0.5;
+  try {
+    ActuatorDiskFlow(slow, sea_level(), {g}, {kThrust});
+    FAIL() << "Re 0.5 was accepted";
+  } catch (const LbmInputError& e) {
+    EXPECT_NE(std::string(e.what()).find("reynolds_number"), std::string::npos) << e.what();
+  }
+}
+
 // A refined lattice around the disk: level 0 at 6 cells per radius, one level (12 cells per
 // radius) over 3 x 3 x 1.5 R around the hub.
 DiskFlowSettings refined_settings() {
