@@ -11,7 +11,9 @@
 //   the edge correction by +61 % at 0.96 R), and the tip unloading as measured: cl(0.96 R) no
 //   larger than cl(0.89 R);
 // - the collective within 0.5 deg of the measured 8 deg (the run gives 8.02 deg): the pressure
-//   integration of the report is itself uncertain by a few per cent of CT, i.e. ~0.2 deg.
+//   integration of the report is itself uncertain by a few per cent of CT, i.e. ~0.2 deg;
+// - at twice the cells at the disk (one refinement level) the same, and a collective within
+//   0.1 deg of the default's.
 #include <gtest/gtest.h>
 #include <unistd.h>
 
@@ -88,6 +90,45 @@ TEST(CaradonnaTungCoupled, SectionalLiftMatchesTable17AndTheTipUnloads) {
   std::printf("cycles %d, collective %.3f deg (measured 8.0)\n", r.cycles,
               last.collective_rad / deg);
   fs::remove_all(options.output_dir);
+}
+
+TEST(CaradonnaTungCoupled, TwiceTheCellsAtTheDiskTrimsWithinATenthOfADegree) {
+  // Issue 16: the same case with twice the cells per radius converges, with a collective within
+  // 0.1 deg of the default's. The example gives its disk smoothing and viscosity in physical
+  // terms, so one refinement level (24 cells/R at the disk, 12 outside) solves the same flow;
+  // measured 8.061 against 8.024 deg, 6 cycles (docs/grid-convergence.md). The tip must still
+  // unload.
+  const fs::path case_file =
+      fs::path(ROTORCOUPLE_SOURCE_DIR) / "examples" / "caradonna-tung" / "coupled.json";
+  double collective_deg[2] = {0.0, 0.0};
+  for (int levels = 0; levels < 2; ++levels) {
+    coupler::Case c = coupler::load_case(case_file);
+    c.cfd.lbm->refinement_levels = levels;
+    const std::unique_ptr<adapters::CfdAdapter> cfd = coupler::make_cfd_adapter(c);
+    coupler::CoupledRunOptions options;
+    options.output_dir =
+        fs::temp_directory_path() /
+        ("rotorcouple-ct-2x-" + std::to_string(levels) + "-" + std::to_string(::getpid()));
+    options.write_plots = false;
+    options.run_gnuplot = false;
+    const coupler::CoupledRunResult r = coupler::run_coupled(c, *cfd, options);
+    ASSERT_TRUE(r.converged) << "refinement levels " << levels << ": " << r.stop_reason;
+    collective_deg[levels] = r.history.back().rotors.at(0).collective_rad / deg;
+    std::printf("refinement levels %d: %d cycles, collective %.3f deg\n", levels, r.cycles,
+                collective_deg[levels]);
+    if (levels == 1) {
+      EXPECT_LE(r.cycles, 10);
+      const double tip_mach =
+          c.rotors.at(0).tip_speed_m_s() / c.atmosphere.state.speed_of_sound_m_s;
+      const airloads::AirloadMap c_total =
+          airloads::read_airload_map_csv(options.output_dir / "maps" / "main_c_total.csv").map;
+      for (const auto& [r_R, cl] : measured_cl())
+        EXPECT_NEAR(predicted_cl(c_total, tip_mach, r_R) / cl, 1.0, 0.15) << "r/R " << r_R;
+      EXPECT_LE(predicted_cl(c_total, tip_mach, 0.96), predicted_cl(c_total, tip_mach, 0.89));
+    }
+    fs::remove_all(options.output_dir);
+  }
+  EXPECT_NEAR(collective_deg[1], collective_deg[0], 0.1);
 }
 
 }  // namespace caradonna_tung_sectional_lift
