@@ -288,20 +288,22 @@ struct LbmSettings {
   double steady_tolerance = 1e-4;            // relative change of the time-averaged disk loads
   long long max_steps = 100000;
   Precision precision = Precision::double_precision;
-  double kernel_width_cells = 1.5;  // Gaussian width of the disk source
+  // The defaults are the reader's (/cfd/lbm/... in docs/case-format.md): a case with "solver":
+  // "lbm" and no lbm block gets this struct (test_case_loading.cpp checks that they agree).
+  double kernel_width_cells = 0.75;  // Gaussian width of the disk source
   // > 0: the width and the root and tip ramp of the disk's load in R instead of cells (0: the
   // width in cells above, a one-cell ramp).
   double kernel_width_R = 0.0;
   double edge_ramp_R = 0.0;
   double relaxation_time = 0.51;  // tau; lattice viscosity (tau - 1/2)/3
-  double reynolds_number = 0.0;   // > 0: (|V_inf| + v_h) R / nu sets tau instead
+  double reynolds_number = 0.0;   // > 0: (V + v_h) R / nu sets tau instead
   double smagorinsky_constant = 0.1;
   LbmBoundaries boundaries = LbmBoundaries::free_air;
   // Each must contain at least one lattice cell centre, which the LBM checks when it builds its
   // lattice (naming /cfd/lbm/bodies/N).
   std::vector<BodySettings> bodies;
-  int sponge_cells = 0;  // 0: automatic, max(8, cells_per_radius/2)
-  double sponge_strength = 0.5;
+  int sponge_cells = 0;  // 0: automatic, max(16, cells_per_radius/2)
+  double sponge_strength = 0.2;
   long long steady_window_steps = 0;    // 0: automatic, the time the fastest air needs for 2 R
   int sample_interval_steps = 10;       // disk quantities sampled (and averaged) every ...
   int load_update_interval_steps = 10;  // blade-element loads recomputed every ...

@@ -265,6 +265,58 @@ TEST(CaseLoading, DefaultsApplyWhenSectionsAreLeftOut) {
 
 // ---- each class of error ------------------------------------------------------------------------
 
+TEST(CaseLoading, ASolverWithoutItsBlockGetsTheDocumentedDefaults) {
+  // "solver": "lbm" (or "fv") without its block takes the settings structs' defaults; an empty
+  // block takes the reader's documented ones. They must be the same.
+  json document = json::parse(read_file(caradonna_tung));
+  for (const std::string solver : {"lbm", "fv"}) {
+    document["cfd"] = {{"solver", solver}};
+    const Case bare = parse_case(document.dump(), caradonna_tung);
+    document["cfd"][solver] = json::object();
+    const Case empty = parse_case(document.dump(), caradonna_tung);
+    if (solver == "lbm") {
+      const LbmSettings &a = *bare.cfd.lbm, &b = *empty.cfd.lbm;
+      EXPECT_EQ(a.cells_per_radius, b.cells_per_radius);
+      EXPECT_EQ(a.domain_R, b.domain_R);
+      EXPECT_EQ(a.max_lattice_velocity, b.max_lattice_velocity);
+      EXPECT_EQ(a.steady_tolerance, b.steady_tolerance);
+      EXPECT_EQ(a.max_steps, b.max_steps);
+      EXPECT_EQ(a.precision, b.precision);
+      EXPECT_EQ(a.kernel_width_cells, b.kernel_width_cells);
+      EXPECT_EQ(a.kernel_width_R, b.kernel_width_R);
+      EXPECT_EQ(a.edge_ramp_R, b.edge_ramp_R);
+      EXPECT_EQ(a.relaxation_time, b.relaxation_time);
+      EXPECT_EQ(a.reynolds_number, b.reynolds_number);
+      EXPECT_EQ(a.smagorinsky_constant, b.smagorinsky_constant);
+      EXPECT_EQ(a.boundaries, b.boundaries);
+      EXPECT_EQ(a.sponge_cells, b.sponge_cells);
+      EXPECT_EQ(a.sponge_strength, b.sponge_strength);
+      EXPECT_EQ(a.steady_window_steps, b.steady_window_steps);
+      EXPECT_EQ(a.sample_interval_steps, b.sample_interval_steps);
+      EXPECT_EQ(a.load_update_interval_steps, b.load_update_interval_steps);
+      EXPECT_EQ(a.load_relaxation, b.load_relaxation);
+      EXPECT_EQ(a.threads, b.threads);
+      EXPECT_EQ(a.refinement_levels, b.refinement_levels);
+    } else {
+      const FvSettings &a = *bare.cfd.fv, &b = *empty.cfd.fv;
+      EXPECT_EQ(a.cells_per_radius, b.cells_per_radius);
+      EXPECT_EQ(a.domain_R, b.domain_R);
+      EXPECT_EQ(a.stretching_ratio, b.stretching_ratio);
+      EXPECT_EQ(a.steady_tolerance, b.steady_tolerance);
+      EXPECT_EQ(a.max_iterations, b.max_iterations);
+      EXPECT_EQ(a.kernel_width_cells, b.kernel_width_cells);
+      EXPECT_EQ(a.kernel_width_R, b.kernel_width_R);
+      EXPECT_EQ(a.edge_ramp_R, b.edge_ramp_R);
+      EXPECT_EQ(a.disk_band_cells_per_radius, b.disk_band_cells_per_radius);
+      EXPECT_EQ(a.disk_band_half_width_R, b.disk_band_half_width_R);
+      EXPECT_EQ(a.reynolds_number, b.reynolds_number);
+      EXPECT_EQ(a.convection, b.convection);
+      EXPECT_EQ(a.smagorinsky_constant, b.smagorinsky_constant);
+      EXPECT_EQ(a.boundaries, b.boundaries);
+    }
+  }
+}
+
 TEST(CaseErrors, WrongType) {
   const CaseError e =
       case_error(modified(caradonna_tung, "/rotors/0/radius_m", "1.143"), caradonna_tung);
