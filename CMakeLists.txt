@@ -40,6 +40,27 @@ foreach(optional_module solvers/comprehensive solvers/lbm solvers/fv trim adapte
   endif()
 endforeach()
 
+# cmake --install build --prefix P: the program, the libraries, their headers (include/rotorcouple,
+# the source layout) and the CMake package (lib/cmake/rotorcouple): find_package(rotorcouple),
+# then link rotorcouple::coupler (examples/library-consumer).
+foreach(folder airloads solvers trim adapters coupler cli)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${folder})
+    install(DIRECTORY ${folder} DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/rotorcouple
+            FILES_MATCHING PATTERN "*.hpp")
+  endif()
+endforeach()
+include(CMakePackageConfigHelpers)
+set(rotorcouple_package_dir ${CMAKE_INSTALL_LIBDIR}/cmake/rotorcouple)
+install(EXPORT rotorcoupleTargets NAMESPACE rotorcouple:: DESTINATION ${rotorcouple_package_dir})
+configure_package_config_file(cmake/rotorcoupleConfig.cmake.in
+                              ${PROJECT_BINARY_DIR}/rotorcoupleConfig.cmake
+                              INSTALL_DESTINATION ${rotorcouple_package_dir})
+write_basic_package_version_file(${PROJECT_BINARY_DIR}/rotorcoupleConfigVersion.cmake
+                                 COMPATIBILITY SameMinorVersion)
+install(FILES ${PROJECT_BINARY_DIR}/rotorcoupleConfig.cmake
+              ${PROJECT_BINARY_DIR}/rotorcoupleConfigVersion.cmake
+        DESTINATION ${rotorcouple_package_dir})
+
 if(ROTORCOUPLE_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)

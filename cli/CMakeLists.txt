@@ -13,7 +13,10 @@ foreach(module rotorcouple_comprehensive rotorcouple_lbm rotorcouple_fv rotorcou
   endif()
 endforeach()
 
+rotorcouple_install_library(rotorcouple_cli)
+
 add_executable(rotorcouple main.cpp)
 target_link_libraries(rotorcouple PRIVATE rotorcouple_cli)
 # The program sits at the top of the build tree: build/rotorcouple.
 set_target_properties(rotorcouple PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
+install(TARGETS rotorcouple RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

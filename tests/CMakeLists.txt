@@ -36,3 +36,13 @@ foreach(test_target adapters_slow_tests cli_tests)
     add_dependencies(${test_target} rotorcouple)
   endif()
 endforeach()
+
+# The installed CMake package (issue 22): install this build, build examples/library-consumer
+# against it and run it (tests/install/*.sh; half a minute, so labelled slow).
+if(ROTORCOUPLE_LONG_TESTS AND TARGET rotorcouple)
+  add_test(NAME Install.ConsumerBuildsAgainstTheInstalledPackage
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/install/consumer_builds_against_the_installed_package.sh
+                   ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR} ${CMAKE_CXX_COMPILER})
+  set_tests_properties(Install.ConsumerBuildsAgainstTheInstalledPackage
+                       PROPERTIES LABELS slow COST 1000 TIMEOUT 900)
+endif()
