@@ -200,6 +200,30 @@ void note(const CoupledRunObserver& o, const std::string& message) {
 
 }  // namespace
 
+// Feeds cycle m.cycle's image G to the cycle averaging, says when it starts or drops a trend,
+// and copies its state into the measurements the airload measure reads.
+void observe_averaging(CycleAveraging& averaging, const Eigen::VectorXd& g, CycleMeasurements& m,
+                       const CoupledRunObserver& observer) {
+  const int n = m.cycle;
+  averaging.observe(n,
+                    m.airload_cfd_norm > 0.0 ? m.airload_residual_norm / m.airload_cfd_norm
+                                             : std::numeric_limits<double>::infinity(),
+                    g);
+  if (averaging.start_cycle() == n)
+    note(observer, "cycle " + std::to_string(n) +
+                       ": the airload residual grew at the CFD's noise; from here the "
+                       "corrections of the cycles are averaged");
+  if (averaging.trend_found())
+    note(observer, "cycle " + std::to_string(n) +
+                       ": the averaged corrections show a trend; the older half is dropped");
+  m.averaging_active = averaging.active();
+  m.averaged_samples = averaging.samples();
+  m.averaging_enough_samples = averaging.enough_samples();
+  m.averaging_trend = averaging.trend_found();
+  m.averaging_scatter_norm = averaging.scatter_norm();
+  m.averaged_standard_error_norm = averaging.standard_error_norm();
+}
+
 airloads::AirloadWeights coupling_airload_weights() {
   return {1.0, 20.0, 25.0};
 }
@@ -398,25 +422,7 @@ CoupledRunResult run_coupled(const Case& c, adapters::CfdAdapter& cfd,
     // The plain iteration's image G^n = Δc^n + r^n, for the cycle averaging.
     const Eigen::VectorXd x = inflow_mode ? Eigen::VectorXd() : pack(state.delta_airloads, weights);
     const Eigen::VectorXd g = inflow_mode ? Eigen::VectorXd() : x + pack(residuals, weights);
-    if (!inflow_mode) {
-      averaging.observe(n,
-                        m.airload_cfd_norm > 0.0 ? m.airload_residual_norm / m.airload_cfd_norm
-                                                 : std::numeric_limits<double>::infinity(),
-                        g);
-      if (averaging.start_cycle() == n)
-        note(observer, "cycle " + std::to_string(n) +
-                           ": the airload residual grew at the CFD's noise; from here the "
-                           "corrections of the cycles are averaged");
-      if (averaging.trend_found())
-        note(observer, "cycle " + std::to_string(n) +
-                           ": the averaged corrections show a trend; the older half is dropped");
-      m.averaging_active = averaging.active();
-      m.averaged_samples = averaging.samples();
-      m.averaging_enough_samples = averaging.enough_samples();
-      m.averaging_trend = averaging.trend_found();
-      m.averaging_scatter_norm = averaging.scatter_norm();
-      m.averaged_standard_error_norm = averaging.standard_error_norm();
-    }
+    if (!inflow_mode) observe_averaging(averaging, g, m, observer);
     const ConvergenceVerdict verdict = criteria.check(m);
     record.measures = verdict.measures;
     record.averaged_samples = m.averaged_samples;
