@@ -37,6 +37,14 @@ const std::vector<Command>& commands() {
        "--fixed-controls: at the case's controls, without its trim block)",
        {1, 1, {"json", "resume", "fixed-controls"}, {"output"}},
        run_run},
+      {"sweep",
+       "sweep CASE.json --set POINTER=A:B:N [--set ...] [--command trim|run] [--output DIR] "
+       "[--jobs J] [--json]",
+       "the case over a grid of values of its keys (N values from A to B per --set): one "
+       "folder per point, warm-started from its neighbour, a CSV/JSON table and a CQ-CT plot; "
+       "running it again resumes",
+       {1, 1, {"json"}, {"set", "command", "output", "jobs"}},
+       run_sweep},
       {"bench",
        "bench lbm [--cells N] [--threads T] [--precision double|float] [--json]\n"
        "  bench fv [--cells N] [--steps MAX] [--threads T] [--json]\n"

@@ -37,9 +37,9 @@ Arguments::Arguments(const std::vector<std::string>& args, const ArgumentSpec& s
       flags_.insert(name);
     } else if (spec.options.count(name)) {
       if (inline_value) {
-        options_[name] = *inline_value;
+        options_[name].push_back(*inline_value);
       } else if (i + 1 < args.size()) {
-        options_[name] = args[++i];
+        options_[name].push_back(args[++i]);
       } else {
         bad_argument(a, "a value after --" + name);
       }
@@ -65,7 +65,12 @@ Arguments::Arguments(const std::vector<std::string>& args, const ArgumentSpec& s
 std::optional<std::string> Arguments::option(const std::string& name) const {
   const auto it = options_.find(name);
   if (it == options_.end()) return std::nullopt;
-  return it->second;
+  return it->second.back();
+}
+
+std::vector<std::string> Arguments::all(const std::string& name) const {
+  const auto it = options_.find(name);
+  return it == options_.end() ? std::vector<std::string>{} : it->second;
 }
 
 std::optional<double> Arguments::number(const std::string& name) const {

@@ -25,7 +25,10 @@ class Arguments {
 
   const std::vector<std::string>& positional() const { return positional_; }
   bool flag(const std::string& name) const { return flags_.count(name) > 0; }
+  // The option's value; given more than once, the last.
   std::optional<std::string> option(const std::string& name) const;
+  // Every value of an option that may be repeated (--set A --set B), in order.
+  std::vector<std::string> all(const std::string& name) const;
   // The option as a number; throws InputError naming the option when it is not one.
   std::optional<double> number(const std::string& name) const;
   std::optional<long> integer(const std::string& name) const;
@@ -33,7 +36,7 @@ class Arguments {
  private:
   std::vector<std::string> positional_;
   std::set<std::string> flags_;
-  std::map<std::string, std::string> options_;
+  std::map<std::string, std::vector<std::string>> options_;
 };
 
 }  // namespace rotorcouple::cli

@@ -27,5 +27,6 @@ int run_cfd(const Arguments&, std::ostream& out, std::ostream& err);
 int run_bench(const Arguments&, std::ostream& out, std::ostream& err);
 int run_serve_request(const Arguments&, std::ostream& out, std::ostream& err);
 int run_run(const Arguments&, std::ostream& out, std::ostream& err);
+int run_sweep(const Arguments&, std::ostream& out, std::ostream& err);
 
 }  // namespace rotorcouple::cli

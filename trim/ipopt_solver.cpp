@@ -5,6 +5,7 @@
 #include <coin/IpTNLP.hpp>
 #include <cstdio>
 #include <exception>
+#include <mutex>
 
 #include "airloads/input_error.hpp"
 #include "trim/evaluation_cache.hpp"
@@ -314,6 +315,12 @@ TrimResult IpoptSolver::solve(TrimProblem& problem, const TrimOptions& options) 
   Ipopt::SmartPtr<TrimTnlp> tnlp = new TrimTnlp(cache, options, formulation);
   tnlp->set_start_evaluations(start_evaluations);
 
+  // Debian's Ipopt 3.11 solves with MUMPS, which is not thread-safe, and (unlike Ipopt 3.14)
+  // does not serialise its calls (coin-or/Ipopt#733): trims running in parallel threads (a
+  // sweep's points) take turns here. The model evaluations are inside, so this costs the
+  // parallel speed-up of Ipopt trims only.
+  static std::mutex mumps_mutex;
+  const std::lock_guard<std::mutex> lock(mumps_mutex);
   Ipopt::SmartPtr<Ipopt::IpoptApplication> app = IpoptApplicationFactory();
   configure(*app, options, formulation);
   // An empty file name: no ipopt.opt is read from the working directory.
