@@ -21,10 +21,11 @@ const std::vector<Command>& commands() {
        {1, 1, {"json"}, {"alpha-deg", "mach"}},
        run_airfoil},
       {"trim",
-       "trim CASE.json [--fixed-controls] [--json]",
+       "trim CASE.json [--fixed-controls] [--maps DIR] [--json]",
        "comprehensive model alone: controls, flapping, CT, CQ, CP, FM, thrust, torque, power "
-       "(--fixed-controls: at the case's controls, without its trim block)",
-       {1, 1, {"json", "fixed-controls"}, {}},
+       "(--fixed-controls: at the case's controls, without its trim block; --maps DIR: the "
+       "rotors' airload and inflow maps on their exchange grids)",
+       {1, 1, {"json", "fixed-controls"}, {"maps"}},
        run_trim},
       {"cfd",
        "cfd CASE.json [--output DIR] [--vtk FILE] [--json]",

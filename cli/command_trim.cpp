@@ -1,16 +1,23 @@
-// rotorcouple trim CASE.json [--fixed-controls] [--json]
+// rotorcouple trim CASE.json [--fixed-controls] [--maps DIR] [--json]
 // The comprehensive model and the trim alone (no CFD). Without a trim block, or with
 // --fixed-controls, the rotors are evaluated at the controls the case gives (rotors/*/controls,
-// the flight's disk angle); with one, the trim solver finds the controls.
+// the flight's disk angle); with one, the trim solver finds the controls. --maps DIR writes each
+// rotor's airloads and inflow at the answer on its exchange grid (the grid a coupled run of the
+// case would use): DIR/<rotor>_c_total.csv (M²c_n, M²c_c, M²c_m) and DIR/<rotor>_inflow.csv
+// (total λ), in the disk-map CSV format of docs/maps.md.
 #include <chrono>
+#include <filesystem>
 #include <nlohmann/json.hpp>
 #include <numbers>
+#include <optional>
 #include <ostream>
 
 #include "airloads/angle_units.hpp"
+#include "airloads/map_io.hpp"
 #include "cli/application.hpp"
 #include "cli/commands.hpp"
 #include "coupler/case.hpp"
+#include "coupler/cfd_setup.hpp"
 #include "coupler/comprehensive_setup.hpp"
 #include "coupler/rotor_report.hpp"
 #include "coupler/rotor_trim.hpp"
@@ -60,6 +67,11 @@ int run_trim(const Arguments& args, std::ostream& out, std::ostream& err) {
   const coupler::Case c = coupler::load_case(args.positional().at(0));
   const std::vector<comprehensive::RotorModel> models = coupler::make_rotor_models(c);
   const auto start = std::chrono::steady_clock::now();
+  const std::optional<std::filesystem::path> maps_dir = args.option("maps");
+  std::vector<airloads::DiskGrid> grids;
+  if (maps_dir)
+    for (std::size_t i = 0; i < c.rotors.size(); ++i)
+      grids.push_back(coupler::exchange_grid(c, i));
 
   nlohmann::json result;
   result["case"] = c.name;
@@ -67,7 +79,9 @@ int run_trim(const Arguments& args, std::ostream& out, std::ostream& err) {
   std::vector<comprehensive::RotorSolution> solutions;
   bool converged = true;
   if (c.trim && !c.trim->targets.empty() && !args.flag("fixed-controls")) {
-    coupler::RotorTrimOutcome outcome = coupler::solve_rotor_trim(c, models);
+    coupler::RotorTrimInput input;
+    input.output_grids = grids;
+    coupler::RotorTrimOutcome outcome = coupler::solve_rotor_trim(c, models, input);
     converged = outcome.result.converged;
     result["trim"] = trim_result_json(outcome.result);
     result["disk_angle_deg"] = outcome.disk_angle_rad * 180.0 / std::numbers::pi;
@@ -77,9 +91,23 @@ int run_trim(const Arguments& args, std::ostream& out, std::ostream& err) {
       err << "rotorcouple trim: not converged: " << outcome.result.reason << " (worst target "
           << outcome.result.worst_target << ")\n";
   } else {
-    for (std::size_t i = 0; i < models.size(); ++i)
+    for (std::size_t i = 0; i < models.size(); ++i) {
+      comprehensive::SolveOptions options;
+      if (maps_dir) options.output_grid = grids[i];
       solutions.push_back(models[i].solve(coupler::rotor_controls(c.rotors[i]),
-                                          coupler::rotor_flight_condition(c, i)));
+                                          coupler::rotor_flight_condition(c, i), options));
+    }
+  }
+  if (maps_dir) {
+    std::filesystem::create_directories(*maps_dir);
+    for (std::size_t i = 0; i < solutions.size(); ++i) {
+      const std::string& name = c.rotors[i].geometry.name;
+      airloads::write_airload_map_csv(*maps_dir / (name + "_c_total.csv"),
+                                      solutions[i].total_airloads.value(), name);
+      airloads::write_inflow_map_csv(*maps_dir / (name + "_inflow.csv"),
+                                     solutions[i].inflow.value(), name);
+    }
+    result["maps_dir"] = std::filesystem::absolute(*maps_dir).string();
   }
   const double wall_s =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();

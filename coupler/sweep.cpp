@@ -96,7 +96,9 @@ void trim_point(const Case& c, SweepPoint& p) {
     p.rotors.push_back(rotor_report_json(c.rotors[i].geometry.name, solutions[i]));
 }
 
-const char* command_name(SweepCommand c) { return c == SweepCommand::run ? "run" : "trim"; }
+const char* command_name(SweepCommand c) {
+  return c == SweepCommand::run ? "run" : "trim";
+}
 
 // A coupled run in <point>/run/, the file adapter's exchange folder included. A point stopped
 // part-way (the sweep was killed) continues from its last completed cycle.
@@ -125,9 +127,10 @@ nlohmann::json point_json(const std::vector<SweepAxis>& axes, SweepCommand comma
   nlohmann::json values = nlohmann::json::object();
   for (std::size_t a = 0; a < axes.size(); ++a)
     values[axes[a].pointer] = p.values[a];
-  return {{"values", values},     {"converged", p.converged}, {"failed", p.failed},
-          {"message", p.message}, {"rotors", p.rotors},       {"unknowns_rad", p.unknowns_rad},
-          {"resumed", p.resumed},   {"command", command_name(command)}};
+  return {{"values", values},     {"converged", p.converged},
+          {"failed", p.failed},   {"message", p.message},
+          {"rotors", p.rotors},   {"unknowns_rad", p.unknowns_rad},
+          {"resumed", p.resumed}, {"command", command_name(command)}};
 }
 
 // A point an earlier sweep over the same folder answered, with the same command and this very
@@ -184,14 +187,16 @@ void run_chain(const fs::path& case_file, const nlohmann::json& base,
     if (!p.resumed) {
       std::error_code ec;
       fs::create_directories(dir, ec);
-      airloads::write_text_file_atomically(dir / "result.json", point_json(axes, o.command, p).dump(2) + "\n");
+      airloads::write_text_file_atomically(dir / "result.json",
+                                           point_json(axes, o.command, p).dump(2) + "\n");
     }
     done(i);
   }
 }
 
 // Two panels from ../sweep.csv: CQ against CT (the polar; against the first axis when the
-// thrust is trimmed to one value) and the controls against the first axis. With more than one rotor per point the rows alternate rotors: points, not lines.
+// thrust is trimmed to one value) and the controls against the first axis. With more than one rotor
+// per point the rows alternate rotors: points, not lines.
 std::string gnuplot_script(const SweepResult& r) {
   std::size_t rotors = 1;
   for (const SweepPoint& p : r.points)

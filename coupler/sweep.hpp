@@ -29,7 +29,8 @@ struct SweepAxis {
 };
 
 // "POINTER=A:B:N": N values evenly from A to B, both included (N = 1: A alone), each rounded to
-// 12 significant digits; "POINTER=V": one value. Throws InputError (location "--set") naming the text and what was expected.
+// 12 significant digits; "POINTER=V": one value. Throws InputError (location "--set") naming the
+// text and what was expected.
 SweepAxis parse_sweep_axis(std::string_view text);
 
 // Every combination of the axes' values, the last axis varying fastest.

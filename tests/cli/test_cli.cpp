@@ -3,14 +3,17 @@
 #include <gtest/gtest.h>
 
 #include <nlohmann/json.hpp>
+#include <numbers>
 #include <sstream>
 
+#include "airloads/map_io.hpp"
 #include "cli/application.hpp"
 #include "tests/cli/cli_test_support.hpp"
 
 namespace {
 using rotorcouple::cli::test::CliRun;
 using rotorcouple::cli::test::run_cli;
+using rotorcouple::cli::test::scratch;
 using rotorcouple::cli::test::source_dir;
 
 const std::string c81 = (source_dir() / "examples/data/naca0012.c81").string();
@@ -121,4 +124,43 @@ TEST(Cli, TrimWithFixedControlsEvaluatesTheCasesControls) {
   EXPECT_DOUBLE_EQ(rotor.at("controls_deg").at("collective").get<double>(), 8.0);
   EXPECT_GT(rotor.at("CT").get<double>(), 0.00459);
   EXPECT_LT(rotor.at("CT").get<double>(), 1.3 * 0.00459);
+}
+
+TEST(Cli, TrimMapsAreTheTrimmedRotorsLoadsOnItsExchangeGrid) {
+  // --maps writes the trimmed rotor's airloads and inflow in the disk-map format. Three physical
+  // checks on the files read back: (1) hover is axisymmetric, so every azimuth carries the same
+  // load to rounding; (2) the thrust they carry is the trimmed CT: in hover with the disk normal
+  // along the shaft, CT = (σ/2) ∫ (M²c_n / M_tip²) d(r/R) (blade-element thrust with
+  // U = ΩR r/R, docs/comprehensive.md §2), integrated by the trapezoid rule over the exchange
+  // stations; (3) the inflow is downward (λ > 0) over the whole disk.
+  const std::filesystem::path dir = scratch("cli", "trim-maps");
+  const CliRun r =
+      run_cli({"trim", source_dir().string() + "/examples/caradonna-tung/hover-8deg.json", "--maps",
+               (dir / "maps").string(), "--json"});
+  ASSERT_EQ(r.status, 0) << r.err << r.out;
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j.at("maps_dir").get<std::string>(), std::filesystem::absolute(dir / "maps").string());
+  const auto loads = rotorcouple::airloads::read_airload_map_csv(dir / "maps/main_c_total.csv");
+  const auto inflow = rotorcouple::airloads::read_inflow_map_csv(dir / "maps/main_inflow.csv");
+  EXPECT_EQ(loads.rotor, "main");
+  const Eigen::ArrayXXd& M2cn = loads.map.M2cn;
+  ASSERT_GT(M2cn.rows(), 4);
+  ASSERT_GT(M2cn.cols(), 4);
+  // The periodic response stops at periodic_tolerance_deg = 0.001 deg of flap: the angle of attack
+  // it leaves varying around the azimuth moves M²c_n by at most 2π·(0.001 π/180)·M_tip² = 2e-5.
+  for (Eigen::Index i = 0; i < M2cn.rows(); ++i)
+    EXPECT_LT(M2cn.row(i).maxCoeff() - M2cn.row(i).minCoeff(), 2e-5) << "station " << i;
+
+  const double sigma = 2 * 0.1905 / (std::numbers::pi * 1.143);
+  const double M_tip = 2 * std::numbers::pi * 1250 / 60 * 1.143 / 340.82;  // case: 0.439
+  const Eigen::ArrayXd& r_R = loads.map.grid.r_R();
+  double integral = 0.0;
+  for (Eigen::Index i = 0; i + 1 < M2cn.rows(); ++i)
+    integral += 0.5 * (M2cn(i, 0) + M2cn(i + 1, 0)) * (r_R[i + 1] - r_R[i]);
+  const double CT = sigma / 2 * integral / (M_tip * M_tip);
+  // 1.5 % (measured 0.5 %): the trapezoid on the exchange stations against the model's own
+  // quadrature on its cosine-spaced elements, the speed of sound rounded to 0.01 m/s, and the
+  // coning (0.5-0.7 deg, cos = 0.9999) that tilts the normal force off the shaft.
+  EXPECT_NEAR(CT, j.at("rotors").at(0).at("CT").get<double>(), 0.015 * 0.00459) << CT;
+  EXPECT_GT(inflow.map.inflow_ratio.minCoeff(), 0.0);
 }

@@ -18,13 +18,15 @@ using rotorcouple::cli::test::run_cli;
 using rotorcouple::cli::test::scratch;
 using rotorcouple::cli::test::source_dir;
 
-const fs::path hover_case() { return source_dir() / "examples/caradonna-tung/hover-8deg.json"; }
+const fs::path hover_case() {
+  return source_dir() / "examples/caradonna-tung/hover-8deg.json";
+}
 
 TEST(CliSweep, AHoverThrustSweepPrintsConvergedPointsInOrderWithPowerRising) {
   const fs::path dir = scratch("cli-sweep", "thrust");
-  const CliRun r = run_cli({"sweep", hover_case().string(), "--set",
-                            "/trim/targets/0/value=0.001:0.006:6", "--output",
-                            (dir / "sweep").string(), "--json"});
+  const CliRun r =
+      run_cli({"sweep", hover_case().string(), "--set", "/trim/targets/0/value=0.001:0.006:6",
+               "--output", (dir / "sweep").string(), "--json"});
   ASSERT_EQ(r.status, 0) << r.err << r.out;
   const auto j = nlohmann::json::parse(r.out);
   ASSERT_EQ(j.at("points").size(), 6u);
@@ -43,9 +45,9 @@ TEST(CliSweep, AHoverThrustSweepPrintsConvergedPointsInOrderWithPowerRising) {
   }
   EXPECT_TRUE(fs::exists(dir / "sweep/sweep.csv"));
   // Run again: every point is taken from the first sweep, and says so.
-  const CliRun again = run_cli({"sweep", hover_case().string(), "--set",
-                                "/trim/targets/0/value=0.001:0.006:6", "--output",
-                                (dir / "sweep").string()});
+  const CliRun again =
+      run_cli({"sweep", hover_case().string(), "--set", "/trim/targets/0/value=0.001:0.006:6",
+               "--output", (dir / "sweep").string()});
   EXPECT_EQ(again.status, 0) << again.err;
   EXPECT_NE(again.err.find("point 6 of 6: converged (from the earlier sweep)"), std::string::npos)
       << again.err;
@@ -60,14 +62,13 @@ TEST(CliSweep, BadOptionsExitTwoNamingTheOption) {
   const CliRun bad_axis = run_cli({"sweep", hover_case().string(), "--set", "/x=1:2"});
   EXPECT_EQ(bad_axis.status, rotorcouple::cli::exit_bad_input);
   EXPECT_NE(bad_axis.err.find("POINTER=A:B:N"), std::string::npos) << bad_axis.err;
-  const CliRun bad_command =
-      run_cli({"sweep", hover_case().string(), "--set", "/trim/targets/0/value=0.004",
-               "--command", "cfd"});
+  const CliRun bad_command = run_cli(
+      {"sweep", hover_case().string(), "--set", "/trim/targets/0/value=0.004", "--command", "cfd"});
   EXPECT_EQ(bad_command.status, rotorcouple::cli::exit_bad_input);
   EXPECT_NE(bad_command.err.find("--command trim or --command run"), std::string::npos)
       << bad_command.err;
-  const CliRun bad_jobs = run_cli({"sweep", hover_case().string(), "--set",
-                                   "/trim/targets/0/value=0.004", "--jobs", "0"});
+  const CliRun bad_jobs = run_cli(
+      {"sweep", hover_case().string(), "--set", "/trim/targets/0/value=0.004", "--jobs", "0"});
   EXPECT_EQ(bad_jobs.status, rotorcouple::cli::exit_bad_input);
 }
 

@@ -4,8 +4,6 @@
 // from its neighbour), with a failed point marked and passed, and a second sweep over the same
 // folder taking the finished points and running only those whose case changed.
 
-#include "coupler/sweep.hpp"
-
 #include <gtest/gtest.h>
 #include <unistd.h>
 
@@ -20,6 +18,7 @@
 #include "coupler/case.hpp"
 #include "coupler/comprehensive_setup.hpp"
 #include "coupler/rotor_trim.hpp"
+#include "coupler/sweep.hpp"
 #include "tests/coupler/coupler_test_support.hpp"
 
 using namespace rotorcouple::coupler;
@@ -33,8 +32,8 @@ using rotorcouple::coupler::test::source_dir;
 const fs::path hover_case = source_dir / "examples/caradonna-tung/hover-8deg.json";
 
 fs::path scratch(const std::string& name) {
-  const fs::path p = fs::temp_directory_path() /
-                     ("rotorcouple-sweep-" + name + "-" + std::to_string(::getpid()));
+  const fs::path p =
+      fs::temp_directory_path() / ("rotorcouple-sweep-" + name + "-" + std::to_string(::getpid()));
   fs::remove_all(p);
   return p;
 }
@@ -87,8 +86,8 @@ TEST(SweepGrid, EveryCombinationWithTheLastAxisFastest) {
 
 TEST(CaseAtPoint, SetsNumbersAndNewKeysOfExistingObjectsOnly) {
   const json base = {{"trim", {{"targets", {{{"value", 0.004}}}}}}, {"name", "x"}};
-  const json c = case_at_point(base, {{"/trim/targets/0/value", {}}, {"/trim/new_key", {}}},
-                               {0.002, 3.0});
+  const json c =
+      case_at_point(base, {{"/trim/targets/0/value", {}}, {"/trim/new_key", {}}}, {0.002, 3.0});
   EXPECT_EQ(c.at("/trim/targets/0/value"_json_pointer).get<double>(), 0.002);
   EXPECT_EQ(c.at("/trim/new_key"_json_pointer).get<double>(), 3.0);
   EXPECT_EQ(base.at("/trim/targets/0/value"_json_pointer).get<double>(), 0.004);  // a copy
@@ -101,7 +100,7 @@ TEST(CaseAtPoint, SetsNumbersAndNewKeysOfExistingObjectsOnly) {
     }
     return std::string("no error");
   };
-  EXPECT_EQ(location_and_value("/name"), "--set /name = \"x\"");  // not a number
+  EXPECT_EQ(location_and_value("/name"), "--set /name = \"x\"");                  // not a number
   EXPECT_EQ(location_and_value("/flight/speed_m_s"), "--set /flight/speed_m_s");  // no parent
   EXPECT_EQ(location_and_value("/trim/targets/0/value/x"), "--set /trim/targets/0/value/x");
   EXPECT_EQ(location_and_value("/trim/targets/~9"), "--set /trim/targets/~9");  // bad pointer
@@ -153,9 +152,9 @@ TEST(Sweep, AHoverThrustSweepGivesTheTrimsRunOneByOne) {
   while (std::getline(csv, line))
     ++lines;
   EXPECT_EQ(lines, 6);
-  const json sweep = json::parse(rotorcouple::airloads::read_text_file(o.output_dir / "sweep.json"));
-  EXPECT_EQ(sweep.at("points").at(4).at("values").at("/trim/targets/0/value").get<double>(),
-            0.006);
+  const json sweep =
+      json::parse(rotorcouple::airloads::read_text_file(o.output_dir / "sweep.json"));
+  EXPECT_EQ(sweep.at("points").at(4).at("values").at("/trim/targets/0/value").get<double>(), 0.006);
   EXPECT_TRUE(fs::exists(o.output_dir / "plots/sweep.gp"));
   fs::remove_all(o.output_dir);
 }
