@@ -28,12 +28,17 @@ and large domains that take minutes each, too long for every CI run" OFF)
 # builds file by file, quicker when editing one file.
 set(CMAKE_UNITY_BUILD ON CACHE BOOL "Compile each target as a few large translation units")
 
+# Position-independent code everywhere: the static libraries also go into the Python module (a
+# shared object) and into consumers' shared libraries; on x86-64 its cost in the kernels is nil
+# (measured: bench lbm within run-to-run scatter).
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+
 list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
 include(RotorcoupleDependencies)
 include(RotorcoupleTargets)
 
 add_subdirectory(airloads)
-foreach(optional_module solvers/comprehensive solvers/lbm solvers/fv trim adapters coupler cli)
+foreach(optional_module solvers/comprehensive solvers/lbm solvers/fv trim adapters coupler cli python)
   # Modules are added as their issues land; a folder that does not exist yet is simply absent.
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${optional_module}/CMakeLists.txt)
     add_subdirectory(${optional_module})

@@ -42,7 +42,23 @@ endforeach()
 if(ROTORCOUPLE_LONG_TESTS AND TARGET rotorcouple)
   add_test(NAME Install.ConsumerBuildsAgainstTheInstalledPackage
            COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/install/consumer_builds_against_the_installed_package.sh
-                   ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR} ${CMAKE_CXX_COMPILER})
+                   ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR} ${CMAKE_CXX_COMPILER}
+                   "$<$<TARGET_EXISTS:rotorcouple_python>:${ROTORCOUPLE_PYTHON_EXECUTABLE}>")
   set_tests_properties(Install.ConsumerBuildsAgainstTheInstalledPackage
                        PROPERTIES LABELS slow COST 1000 TIMEOUT 900)
+endif()
+
+# The Python module (python/, docs/python.md): one ctest entry per pytest file, run with the
+# interpreter the module was built for, the build tree's package first on the path, and no
+# bytecode or pytest cache written into the source tree.
+if(ROTORCOUPLE_PYTHON_EXECUTABLE AND TARGET rotorcouple_python)
+  file(GLOB python_tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/python/test_*.py)
+  foreach(test_file ${python_tests})
+    get_filename_component(test_name ${test_file} NAME_WE)
+    add_test(NAME Python.${test_name}
+             COMMAND ${ROTORCOUPLE_PYTHON_EXECUTABLE} -m pytest -q -p no:cacheprovider ${test_file}
+             WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/python)
+    set_tests_properties(Python.${test_name} PROPERTIES LABELS unit ENVIRONMENT
+      "PYTHONPATH=${ROTORCOUPLE_PYTHON_PATH};PYTHONDONTWRITEBYTECODE=1;ROTORCOUPLE_SOURCE_DIR=${PROJECT_SOURCE_DIR};ROTORCOUPLE_PROGRAM=$<TARGET_FILE:rotorcouple>")
+  endforeach()
 endif()
