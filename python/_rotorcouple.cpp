@@ -75,7 +75,8 @@ class LineSink : public std::streambuf {
         line_.erase(0, at + 1);
       }
     }
-    for (const std::string& line : lines) deliver(line);
+    for (const std::string& line : lines)
+      deliver(line);
   }
 
   // Lock order: the GIL, then mutex_ (put() takes mutex_ alone and lets go before this).
@@ -169,7 +170,9 @@ py::dict inflow_map_dict(const rotorcouple::airloads::InflowMapFile& f) {
   return d;
 }
 
-bool is_json(const std::filesystem::path& path) { return path.extension() == ".json"; }
+bool is_json(const std::filesystem::path& path) {
+  return path.extension() == ".json";
+}
 
 }  // namespace
 
