@@ -1,0 +1,274 @@
+#include "solvers/lbm/actuator_line.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+#include <string>
+
+#include "solvers/lbm/lbm_error.hpp"
+
+namespace rotorcouple::lbm {
+namespace {
+
+double dot(const Vec3& a, const Vec3& b) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; }
+
+Vec3 minus(const Vec3& a, const Vec3& b) { return {a[0] - b[0], a[1] - b[1], a[2] - b[2]}; }
+
+std::string where(std::size_t n) { return "actuator point " + std::to_string(n); }
+
+void require_positive(double value, const std::string& location, const char* what) {
+  if (!(value > 0.0) || !std::isfinite(value))
+    throw LbmInputError("", location, number_for_message(value),
+                        std::string("a finite ") + what + " > 0 (cells)");
+}
+
+// The element's chord, thickness and span axes must be an orthonormal frame: the anisotropic
+// kernel and the curve-embedded distance are measured in it.
+void require_frame(const ActuatorPoint& p, std::size_t n) {
+  const Vec3* axes[3] = {&p.chord_axis, &p.thickness_axis, &p.span_axis};
+  for (int a = 0; a < 3; ++a)
+    for (int b = a; b < 3; ++b) {
+      const double expected = a == b ? 1.0 : 0.0;
+      if (std::abs(dot(*axes[a], *axes[b]) - expected) > 1e-6)
+        throw LbmInputError("", where(n) + " axes",
+                            "chord/thickness/span axes with a.b = " +
+                                number_for_message(dot(*axes[a], *axes[b])),
+                            "an orthonormal frame (unit axes, mutually perpendicular, to 1e-6)");
+    }
+}
+
+// Half-extent of the kernel's support along each lattice axis (cells).
+Vec3 support_half_extent(const ActuatorPoint& p, const ProjectionKernel& k) {
+  const double c = ProjectionKernel::cutoff;
+  switch (k.type) {
+    case ProjectionKernelType::isotropic_gaussian:
+      return {c * k.width, c * k.width, c * k.width};
+    case ProjectionKernelType::curve_embedded: {
+      // A cylinder of radius c ε and length Δb along the span axis.
+      Vec3 h{};
+      for (int a = 0; a < 3; ++a) {
+        const double s = std::abs(p.span_axis[static_cast<std::size_t>(a)]);
+        h[static_cast<std::size_t>(a)] =
+            0.5 * p.span_width * s + c * k.width * std::sqrt(std::max(0.0, 1.0 - s * s));
+      }
+      return h;
+    }
+    case ProjectionKernelType::anisotropic_gaussian: {
+      // The bounding box of the ellipsoid with semi-axes c ε_c, c ε_t, c ε_r.
+      Vec3 h{};
+      for (std::size_t a = 0; a < 3; ++a) {
+        const double ec = k.chord_width * p.chord_axis[a];
+        const double et = k.thickness_width * p.thickness_axis[a];
+        const double er = k.span_width * p.span_axis[a];
+        h[a] = c * std::sqrt(ec * ec + et * et + er * er);
+      }
+      return h;
+    }
+  }
+  return {};
+}
+
+// The kernel's shape at offset d from the element (unnormalised: the discrete normalisation
+// fixes the scale); 0 outside the support.
+double kernel_shape(const ActuatorPoint& p, const ProjectionKernel& k, const Vec3& d) {
+  const double c2 = ProjectionKernel::cutoff * ProjectionKernel::cutoff;
+  switch (k.type) {
+    case ProjectionKernelType::isotropic_gaussian: {
+      const double q = dot(d, d) / (k.width * k.width);
+      return q < c2 ? std::exp(-q) : 0.0;
+    }
+    case ProjectionKernelType::curve_embedded: {
+      // Half-open span interval [-Δb/2, Δb/2): on a straight line of abutting elements every
+      // cell falls in exactly one of them.
+      const double s = dot(d, p.span_axis);
+      if (s < -0.5 * p.span_width || s >= 0.5 * p.span_width) return 0.0;
+      const double q = (dot(d, d) - s * s) / (k.width * k.width);  // (p_N / ε)²
+      return q < c2 ? std::exp(-q) : 0.0;
+    }
+    case ProjectionKernelType::anisotropic_gaussian: {
+      const double xc = dot(d, p.chord_axis) / k.chord_width;
+      const double xt = dot(d, p.thickness_axis) / k.thickness_width;
+      const double xr = dot(d, p.span_axis) / k.span_width;
+      const double q = xc * xc + xt * xt + xr * xr;
+      return q < c2 ? std::exp(-q) : 0.0;
+    }
+  }
+  return 0.0;
+}
+
+void validate_kernel(const ProjectionKernel& k) {
+  if (k.type == ProjectionKernelType::anisotropic_gaussian) {
+    require_positive(k.chord_width, "actuator kernel chord_width", "kernel width");
+    require_positive(k.thickness_width, "actuator kernel thickness_width", "kernel width");
+    require_positive(k.span_width, "actuator kernel span_width", "kernel width");
+  } else {
+    require_positive(k.width, "actuator kernel width", "kernel width");
+  }
+}
+
+}  // namespace
+
+std::string_view to_string(ProjectionKernelType type) {
+  switch (type) {
+    case ProjectionKernelType::isotropic_gaussian:
+      return "isotropic-gaussian";
+    case ProjectionKernelType::curve_embedded:
+      return "curve-embedded";
+    case ProjectionKernelType::anisotropic_gaussian:
+      return "anisotropic-gaussian";
+  }
+  return "?";
+}
+
+std::string_view to_string(VelocitySampling sampling) {
+  switch (sampling) {
+    case VelocitySampling::point:
+      return "point";
+    case VelocitySampling::kernel:
+      return "kernel";
+    case VelocitySampling::chord_disk:
+      return "chord-disk";
+  }
+  return "?";
+}
+
+std::span<const CellIndex> KernelStencil::cells_of(std::size_t n) const {
+  return std::span<const CellIndex>(cells).subspan(offsets[n], offsets[n + 1] - offsets[n]);
+}
+
+std::span<const double> KernelStencil::weights_of(std::size_t n) const {
+  return std::span<const double>(weights).subspan(offsets[n], offsets[n + 1] - offsets[n]);
+}
+
+KernelStencil build_kernel_stencil(std::span<const ActuatorPoint> points,
+                                   const ProjectionKernel& kernel, const GridSize& size) {
+  validate_kernel(kernel);
+  KernelStencil s;
+  s.offsets.reserve(points.size() + 1);
+  s.offsets.push_back(0);
+  for (std::size_t n = 0; n < points.size(); ++n) {
+    const ActuatorPoint& p = points[n];
+    require_frame(p, n);
+    require_positive(p.span_width, where(n) + " span_width", "span width");
+    require_positive(p.chord, where(n) + " chord", "chord");
+    const Vec3 h = support_half_extent(p, kernel);
+    int lo[3], hi[3];
+    for (std::size_t a = 0; a < 3; ++a) {
+      lo[a] = std::max(0, static_cast<int>(std::ceil(p.position[a] - h[a])));
+      hi[a] = std::min(size[static_cast<int>(a)] - 1, static_cast<int>(std::floor(p.position[a] + h[a])));
+    }
+    const std::size_t first = s.cells.size();
+    double sum = 0.0;
+    for (int k = lo[2]; k <= hi[2]; ++k)
+      for (int j = lo[1]; j <= hi[1]; ++j)
+        for (int i = lo[0]; i <= hi[0]; ++i) {
+          const Vec3 d = minus({double(i), double(j), double(k)}, p.position);
+          const double w = kernel_shape(p, kernel, d);
+          if (w <= 0.0) continue;
+          s.cells.push_back({i, j, k});
+          s.weights.push_back(w);
+          sum += w;
+        }
+    if (!(sum > 0.0))
+      throw LbmInputError("", where(n) + " position",
+                          "(" + number_for_message(p.position[0]) + ", " +
+                              number_for_message(p.position[1]) + ", " +
+                              number_for_message(p.position[2]) + ")",
+                          "an element whose kernel reaches a cell of the " +
+                              std::to_string(size.nx) + " x " + std::to_string(size.ny) + " x " +
+                              std::to_string(size.nz) + " box");
+    // The discrete normalisation: the fluid receives exactly the element's force.
+    for (std::size_t m = first; m < s.weights.size(); ++m) s.weights[m] /= sum;
+    s.offsets.push_back(s.cells.size());
+  }
+  return s;
+}
+
+std::vector<CellForce> project_forces(std::span<const ActuatorPoint> points,
+                                      const KernelStencil& stencil) {
+  if (stencil.points() != points.size())
+    throw LbmInputError("", "actuator stencil", std::to_string(stencil.points()) + " elements",
+                        "the stencil of the same " + std::to_string(points.size()) + " elements");
+  std::vector<CellForce> forces;
+  forces.reserve(stencil.cells.size());
+  for (std::size_t n = 0; n < points.size(); ++n) {
+    const auto cells = stencil.cells_of(n);
+    const auto weights = stencil.weights_of(n);
+    for (std::size_t m = 0; m < cells.size(); ++m) {
+      const double w = weights[m];
+      const Vec3& f = points[n].force;
+      forces.push_back({cells[m], {w * f[0], w * f[1], w * f[2]}});
+    }
+  }
+  return forces;
+}
+
+namespace {
+
+Vec3 kernel_sample(const Solver& solver, const KernelStencil& stencil, std::size_t n) {
+  Vec3 u{};
+  const auto cells = stencil.cells_of(n);
+  const auto weights = stencil.weights_of(n);
+  for (std::size_t m = 0; m < cells.size(); ++m) {
+    const CellIndex& c = cells[m];
+    const Vec3 v = solver.sample({double(c[0]), double(c[1]), double(c[2])}).velocity;
+    for (std::size_t a = 0; a < 3; ++a) u[a] += weights[m] * v[a];
+  }
+  return u;
+}
+
+// Mean over the disk of radius one chord normal to the span axis: equal-area rings (the ring
+// midpoints in r², each ring the same weight) and uniform azimuths, the first rotated by half a
+// step on every other ring. Symmetric under θ → θ + π, so exact for a linear field.
+Vec3 chord_disk_sample(const Solver& solver, const ActuatorPoint& p, const SamplingOptions& o) {
+  Vec3 u{};
+  const int rings = o.chord_disk_rings, azimuths = o.chord_disk_azimuths;
+  const double weight = 1.0 / (rings * azimuths);
+  for (int r = 0; r < rings; ++r) {
+    const double radius = p.chord * std::sqrt((r + 0.5) / rings);
+    for (int t = 0; t < azimuths; ++t) {
+      const double theta = 2.0 * std::numbers::pi * (t + 0.5 * (r % 2)) / azimuths;
+      const double cc = radius * std::cos(theta), ct = radius * std::sin(theta);
+      Vec3 x{};
+      for (std::size_t a = 0; a < 3; ++a)
+        x[a] = p.position[a] + cc * p.chord_axis[a] + ct * p.thickness_axis[a];
+      const Vec3 v = solver.sample(x).velocity;
+      for (std::size_t a = 0; a < 3; ++a) u[a] += weight * v[a];
+    }
+  }
+  return u;
+}
+
+}  // namespace
+
+std::vector<Vec3> sample_velocities(const Solver& solver, std::span<const ActuatorPoint> points,
+                                    const KernelStencil& stencil, const SamplingOptions& options) {
+  if (options.method == VelocitySampling::kernel && stencil.points() != points.size())
+    throw LbmInputError("", "actuator stencil", std::to_string(stencil.points()) + " elements",
+                        "the stencil of the same " + std::to_string(points.size()) + " elements");
+  if (options.method == VelocitySampling::chord_disk &&
+      (options.chord_disk_rings < 1 || options.chord_disk_azimuths < 2 ||
+       options.chord_disk_azimuths % 2 != 0))
+    throw LbmInputError("", "chord-disk sampling",
+                        std::to_string(options.chord_disk_rings) + " rings x " +
+                            std::to_string(options.chord_disk_azimuths) + " azimuths",
+                        ">= 1 ring and an even number >= 2 of azimuths (the symmetry that makes "
+                        "the mean exact for a linear field)");
+  std::vector<Vec3> u(points.size());
+  for (std::size_t n = 0; n < points.size(); ++n) {
+    switch (options.method) {
+      case VelocitySampling::point:
+        u[n] = solver.sample(points[n].position).velocity;
+        break;
+      case VelocitySampling::kernel:
+        u[n] = kernel_sample(solver, stencil, n);
+        break;
+      case VelocitySampling::chord_disk:
+        u[n] = chord_disk_sample(solver, points[n], options);
+        break;
+    }
+  }
+  return u;
+}
+
+}  // namespace rotorcouple::lbm
