@@ -71,11 +71,14 @@ CfdResult LbmMemoryAdapter::run(const CfdRequest& request, const CfdProgressCall
 
   lbm::DiskFlowRun run;
   try {
-    run = flow_->run(
-        request.rotors, settings_.load_mode,
+    const auto observer =
         progress ? std::function<void(const lbm::DiskFlowProgress&)>(
                        [&](const lbm::DiskFlowProgress& p) { progress(to_cfd_progress(p)); })
-                 : std::function<void(const lbm::DiskFlowProgress&)>());
+                 : std::function<void(const lbm::DiskFlowProgress&)>();
+    // Actuator lines compute their loads from the blade elements whatever the load mode.
+    run = settings_.flow.rotor_model == lbm::RotorModel::actuator_line
+              ? flow_->run_lines(request.rotors, observer)
+              : flow_->run(request.rotors, settings_.load_mode, observer);
   } catch (const lbm::DivergenceError& e) {
     throw CfdError(lbm_source, e.what());
   }

@@ -234,17 +234,41 @@ double BladeElementDisk::tip_loss_factor(std::size_t station, double inflow_angl
 
 BladeElementDisk::PointResult BladeElementDisk::evaluate(
     std::size_t station, std::size_t azimuth, const Eigen::Vector3d& air_velocity_m_s) const {
-  const Station& s = stations_[station];
   const auto i = static_cast<Eigen::Index>(station);
   const auto k = static_cast<Eigen::Index>(azimuth);
-  const BladeVelocities v = blade_velocities(
-      frame_, omega_rad_s_, s.r_m, grid_.psi_rad(azimuth), motion_.flap_rad.values(i, k),
-      motion_.flap_rate_rad_s.values(i, k), air_velocity_m_s);
+  const Motion m{motion_.pitch_rad.values(i, k), motion_.flap_rad.values(i, k),
+                 motion_.flap_rate_rad_s.values(i, k)};
+  return evaluate_motion(station, grid_.psi_rad(azimuth), m, air_velocity_m_s);
+}
+
+BladeElementDisk::Motion BladeElementDisk::motion_at(std::size_t station, double psi_rad) const {
+  const double n = static_cast<double>(grid_.n_psi());
+  double x = psi_rad / (2.0 * std::numbers::pi) * n;  // in azimuth steps
+  x -= n * std::floor(x / n);
+  const auto k0 = std::min(static_cast<Eigen::Index>(x), static_cast<Eigen::Index>(n) - 1);
+  const Eigen::Index k1 = (k0 + 1) % static_cast<Eigen::Index>(n);
+  const double w = x - static_cast<double>(k0);
+  const auto i = static_cast<Eigen::Index>(station);
+  auto at = [&](const DiskField& f) { return (1.0 - w) * f.values(i, k0) + w * f.values(i, k1); };
+  return {at(motion_.pitch_rad), at(motion_.flap_rad), at(motion_.flap_rate_rad_s)};
+}
+
+BladeElementDisk::PointResult BladeElementDisk::evaluate_at(
+    std::size_t station, double psi_rad, const Eigen::Vector3d& air_velocity_m_s) const {
+  return evaluate_motion(station, psi_rad, motion_at(station, psi_rad), air_velocity_m_s);
+}
+
+BladeElementDisk::PointResult BladeElementDisk::evaluate_motion(
+    std::size_t station, double psi_rad, const Motion& motion,
+    const Eigen::Vector3d& air_velocity_m_s) const {
+  const Station& s = stations_[station];
+  const BladeVelocities v = blade_velocities(frame_, omega_rad_s_, s.r_m, psi_rad, motion.flap_rad,
+                                             motion.flap_rate_rad_s, air_velocity_m_s);
   SectionFlow flow;
   flow.tangential_velocity_m_s = v.tangential_m_s;
   flow.perpendicular_velocity_m_s = v.perpendicular_m_s;
   flow.radial_velocity_m_s = v.radial_m_s;
-  flow.pitch_rad = motion_.pitch_rad.values(i, k);
+  flow.pitch_rad = motion.pitch_rad;
   flow.chord_m = s.chord_m;
   flow.density_kg_m3 = density_kg_m3_;
   flow.speed_of_sound_m_s = speed_of_sound_m_s_;

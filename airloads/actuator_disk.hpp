@@ -131,6 +131,18 @@ class BladeElementDisk {
   // At grid point (station i, azimuth k) from the air velocity sampled there (case frame).
   PointResult evaluate(std::size_t station, std::size_t azimuth,
                        const Eigen::Vector3d& air_velocity_m_s) const;
+  // At station i and any azimuth psi (an actuator line's blade between the grid's azimuths):
+  // pitch, flap and flap rate interpolated linearly in psi between the bracketing grid azimuths
+  // (periodic).
+  PointResult evaluate_at(std::size_t station, double psi_rad,
+                          const Eigen::Vector3d& air_velocity_m_s) const;
+  // The blade's pitch, flap and flap rate at station i and azimuth psi, as evaluate_at uses them.
+  struct Motion {
+    double pitch_rad = 0.0;
+    double flap_rad = 0.0;
+    double flap_rate_rad_s = 0.0;
+  };
+  Motion motion_at(std::size_t station, double psi_rad) const;
   // The whole grid: air_velocity(i + n_r k) is the velocity at (r_i, psi_k). Returns the load
   // and (through `airloads`, if not null) the c_CFD map.
   DiskLoad evaluate(const std::vector<Eigen::Vector3d>& air_velocity_m_s,
@@ -153,6 +165,8 @@ class BladeElementDisk {
   // prandtl_inflow: the U_P at which U_P = U_P,sampled + (1/F - 1) v_own (disk_tip_treatment.hpp)
   // holds at the section of `flow` (whose U_P is the sampled one).
   double blade_perpendicular_velocity(std::size_t station, SectionFlow flow) const;
+  PointResult evaluate_motion(std::size_t station, double psi_rad, const Motion& motion,
+                              const Eigen::Vector3d& air_velocity_m_s) const;
   HubFrame frame_;
   DiskGrid grid_;
   BladeMotionMaps motion_;

@@ -112,6 +112,25 @@ constexpr std::array<EnumName<LbmBoundaries>, 3> lbm_boundaries{{
     {"wind-tunnel-no-slip", LbmBoundaries::wind_tunnel_no_slip},
     {"wind-tunnel-free-slip", LbmBoundaries::wind_tunnel_free_slip},
 }};
+constexpr std::array<EnumName<LbmRotorModel>, 2> lbm_rotor_models{{
+    {"disk", LbmRotorModel::disk},
+    {"actuator-line", LbmRotorModel::actuator_line},
+}};
+constexpr std::array<EnumName<LineKernel>, 3> line_kernels{{
+    {"anisotropic-gaussian", LineKernel::anisotropic_gaussian},
+    {"isotropic-gaussian", LineKernel::isotropic_gaussian},
+    {"curve-embedded", LineKernel::curve_embedded},
+}};
+enum class SmoothingCorrection { filtered_lifting_line, none };
+constexpr std::array<EnumName<SmoothingCorrection>, 2> smoothing_corrections{{
+    {"filtered-lifting-line", SmoothingCorrection::filtered_lifting_line},
+    {"none", SmoothingCorrection::none},
+}};
+constexpr std::array<EnumName<LineSampling>, 3> line_samplings{{
+    {"kernel", LineSampling::kernel},
+    {"point", LineSampling::point},
+    {"chord-disk", LineSampling::chord_disk},
+}};
 constexpr std::array<EnumName<CfdLoadMode>, 3> cfd_load_modes{{
     {"blade-element", CfdLoadMode::blade_element},
     {"trim-airloads", CfdLoadMode::trim_airloads},
@@ -914,8 +933,67 @@ void read_disk_smoothing(JsonObjectReader& in, double& kernel_width_R, double& e
                     .value_or(0.0);
 }
 
+LbmLineSettings read_lbm_line(JsonObjectReader in) {
+  LbmLineSettings l;
+  l.kernel = in.optional_enum("kernel", LineKernel::anisotropic_gaussian, names(line_kernels),
+                              "force projection kernel (docs/actuator-lines.md)");
+  l.kernel_width_cells =
+      in.optional_number("kernel_width_cells", 2.0, Range::closed(0.5, 8.0), "cells",
+                         "Gaussian width of the isotropic and curve-embedded kernels");
+  l.kernel_widths_cells = vector3(in.optional_numbers(
+      "kernel_widths_cells", {2.0, 2.0, 1.0}, ArrayLength::exactly(3), Range::closed(0.5, 8.0),
+      "cells", "anisotropic kernel widths along chord, thickness and span (001 eq 1)"));
+  l.sampling = in.optional_enum("sampling", LineSampling::kernel, names(line_samplings),
+                                "velocity sampling at the blade elements");
+  l.tip_loss = in.optional_bool("tip_loss", true,
+                                "the rotor's /rotors/N/tip_loss factor on the lines' lift");
+  if (auto c = in.optional_object("smoothing_correction",
+                                  "correction of the kernel's smoothing of the tip vortex")) {
+    l.filtered_lifting_line =
+        c->optional_enum("model", SmoothingCorrection::filtered_lifting_line,
+                         names(smoothing_corrections),
+                         "filtered lifting line (Martinez-Tossas & Meneveau 2019) or none") ==
+        SmoothingCorrection::filtered_lifting_line;
+    l.optimal_core_chords = c->optional_number(
+        "optimal_core_chords", 0.25, Range::closed(0.05, 2.0), "chords",
+        "the Gaussian core the line's loads should see (0.25: Martinez-Tossas et al. 2017)");
+    l.correction_relaxation =
+        c->optional_number("relaxation", 0.1, Range::open_closed(0.0, 1.0), "-",
+                           "fraction of the new correction taken per time step");
+    c->finish();
+  }
+  l.tip_cells_per_step =
+      in.optional_number("tip_cells_per_step", 0.5, Range::open_closed(0.0, 1.0), "cells",
+                         "the blade tip moves at most this far per time step");
+  l.max_revolutions = static_cast<int>(in.optional_integer(
+      "max_revolutions", 20, IntegerRange::closed(2, 100000), "revolutions per CFD run"));
+  l.average_revolutions =
+      static_cast<int>(in.optional_integer("average_revolutions", 1, IntegerRange::closed(1, 1000),
+                                           "c_CFD phase-averaged over the last ... revolutions"));
+  if (l.average_revolutions > l.max_revolutions)
+    in.fail("average_revolutions",
+            "at most max_revolutions (" + std::to_string(l.max_revolutions) + ")");
+  l.periodic_tolerance = in.optional_number(
+      "periodic_tolerance", 2e-3, Range::open(0.0, 1.0), "-",
+      "periodic when the mean thrust and c_CFD over the last average_revolutions revolutions "
+      "change less than this from the mean over the ones before");
+  in.finish();
+  return l;
+}
+
 LbmSettings read_lbm(JsonObjectReader in) {
   LbmSettings s;
+  s.rotor_model = in.optional_enum("rotor_model", LbmRotorModel::disk, names(lbm_rotor_models),
+                                   "the rotors as time-averaged actuator disks or as one moving "
+                                   "actuator line per blade (docs/actuator-lines.md)");
+  if (s.rotor_model == LbmRotorModel::actuator_line) {
+    if (auto line = in.optional_object("actuator_line",
+                                       "actuator-line kernel, sampling, time "
+                                       "step and revolutions"))
+      s.line = read_lbm_line(std::move(*line));
+  } else {
+    in.forbid("actuator_line", "it configures the actuator lines (rotor_model is \"disk\")");
+  }
   s.cells_per_radius = static_cast<int>(in.optional_integer(
       "cells_per_radius", 16, IntegerRange::closed(4, 1024), "lattice cells per rotor radius"));
   s.domain_R = vector3(in.optional_numbers("domain_R", {6.0, 6.0, 10.0}, ArrayLength::exactly(3),
@@ -992,6 +1070,13 @@ LbmSettings read_lbm(JsonObjectReader in) {
   }
   check_kernel_resolved(in, s.kernel_width_R, s.cells_per_radius << s.refinement_levels,
                         "cells per radius on the finest level");
+  if (s.rotor_model == LbmRotorModel::actuator_line) {
+    if (s.refinement_levels > 0)
+      in.fail("refinement",
+              "no refinement with actuator lines (lines on refined levels are not "
+              "supported yet)");
+    if (!s.bodies.empty()) in.fail("bodies", "no bodies with actuator lines (not supported yet)");
+  }
   in.finish();
   return s;
 }

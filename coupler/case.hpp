@@ -281,7 +281,29 @@ struct BodySettings {
   BodyWall wall = BodyWall::halfway_bounce_back;
 };
 
+// /cfd/lbm/rotor_model and /cfd/lbm/actuator_line (lbm::RotorModel, lbm::ActuatorLineSettings;
+// docs/actuator-lines.md).
+enum class LbmRotorModel { disk, actuator_line };
+enum class LineKernel { isotropic_gaussian, curve_embedded, anisotropic_gaussian };
+enum class LineSampling { point, kernel, chord_disk };
+struct LbmLineSettings {
+  LineKernel kernel = LineKernel::anisotropic_gaussian;
+  double kernel_width_cells = 2.0;                     // isotropic and curve-embedded ε
+  Eigen::Vector3d kernel_widths_cells{2.0, 2.0, 1.0};  // anisotropic ε_c, ε_t, ε_r
+  LineSampling sampling = LineSampling::kernel;
+  bool tip_loss = true;               // the rotor's tip-loss factor on the lift
+  bool filtered_lifting_line = true;  // smoothing_correction "filtered-lifting-line"
+  double optimal_core_chords = 0.25;
+  double correction_relaxation = 0.1;
+  double tip_cells_per_step = 0.5;
+  int max_revolutions = 20;
+  int average_revolutions = 1;
+  double periodic_tolerance = 2e-3;
+};
+
 struct LbmSettings {
+  LbmRotorModel rotor_model = LbmRotorModel::disk;
+  LbmLineSettings line;
   int cells_per_radius = 16;
   Eigen::Vector3d domain_R{6.0, 6.0, 10.0};  // domain size in rotor radii (x, y, z)
   double max_lattice_velocity = 0.1;         // largest flow speed in lattice units

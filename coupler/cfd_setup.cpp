@@ -157,6 +157,47 @@ adapters::LbmAdapterSettings lbm_adapter_settings(const Case& c, lbm::DiskLoadMo
   f.load_update_interval_steps = s.load_update_interval_steps;
   f.load_relaxation = s.load_relaxation;
   f.threads = s.threads;
+  if (s.rotor_model == LbmRotorModel::actuator_line) {
+    f.rotor_model = lbm::RotorModel::actuator_line;
+    lbm::ActuatorLineSettings& l = f.line;
+    switch (s.line.kernel) {
+      case LineKernel::isotropic_gaussian:
+        l.kernel.type = lbm::ProjectionKernelType::isotropic_gaussian;
+        break;
+      case LineKernel::curve_embedded:
+        l.kernel.type = lbm::ProjectionKernelType::curve_embedded;
+        break;
+      case LineKernel::anisotropic_gaussian:
+        l.kernel.type = lbm::ProjectionKernelType::anisotropic_gaussian;
+        break;
+    }
+    l.kernel.width = s.line.kernel_width_cells;
+    l.kernel.chord_width = s.line.kernel_widths_cells.x();
+    l.kernel.thickness_width = s.line.kernel_widths_cells.y();
+    l.kernel.span_width = s.line.kernel_widths_cells.z();
+    switch (s.line.sampling) {
+      case LineSampling::point:
+        l.sampling.method = lbm::VelocitySampling::point;
+        break;
+      case LineSampling::kernel:
+        l.sampling.method = lbm::VelocitySampling::kernel;
+        break;
+      case LineSampling::chord_disk:
+        l.sampling.method = lbm::VelocitySampling::chord_disk;
+        break;
+    }
+    l.tip_loss = s.line.tip_loss;
+    l.filtered_lifting_line = s.line.filtered_lifting_line;
+    l.optimal_width_chords = s.line.optimal_core_chords;
+    l.correction_relaxation = s.line.correction_relaxation;
+    l.tip_cells_per_step = s.line.tip_cells_per_step;
+    l.max_revolutions = s.line.max_revolutions;
+    l.average_revolutions = s.line.average_revolutions;
+    l.periodic_tolerance = s.line.periodic_tolerance;
+    // The fastest blade point: the largest tip speed plus the wind (the time step's limit).
+    for (const RotorDefinition& rotor : c.rotors)
+      l.blade_speed_m_s = std::max(l.blade_speed_m_s, rotor.tip_speed_m_s() + c.flight.speed_m_s);
+  }
   for (const BodySettings& b : s.bodies) {
     lbm::DiskFlowBody body;
     const lbm::Vec3 centre{b.centre_m.x(), b.centre_m.y(), b.centre_m.z()};

@@ -25,6 +25,16 @@ std::string to_string(DiskLoadMode mode) {
   return "unknown";
 }
 
+std::string to_string(RotorModel model) {
+  switch (model) {
+    case RotorModel::disk:
+      return "disk";
+    case RotorModel::actuator_line:
+      return "actuator-line";
+  }
+  return "unknown";
+}
+
 std::string to_string(DomainBoundaries boundaries) {
   switch (boundaries) {
     case DomainBoundaries::free_air:
@@ -94,6 +104,36 @@ void validate(const DiskFlowSettings& s) {
                 "weights >= 0, not all zero");
   if (s.progress_interval_steps < 1)
     bad_setting("progress_interval_steps", std::to_string(s.progress_interval_steps), ">= 1");
+  if (s.rotor_model == RotorModel::actuator_line) {
+    const ActuatorLineSettings& l = s.line;
+    if (!(l.tip_cells_per_step > 0.0 && l.tip_cells_per_step <= 1.0))
+      bad_setting("line.tip_cells_per_step", round_trip_text(l.tip_cells_per_step),
+                  "0 < cells per step <= 1 (a blade point must not skip cells)");
+    if (!(l.blade_speed_m_s > 0.0) || !std::isfinite(l.blade_speed_m_s))
+      bad_setting("line.blade_speed_m_s", round_trip_text(l.blade_speed_m_s),
+                  "the largest tip speed plus the wind, > 0 (m/s)");
+    if (l.max_revolutions < 2)
+      bad_setting("line.max_revolutions", std::to_string(l.max_revolutions),
+                  ">= 2 (periodicity is judged between two revolutions)");
+    if (l.average_revolutions < 1 || l.average_revolutions > l.max_revolutions)
+      bad_setting("line.average_revolutions", std::to_string(l.average_revolutions),
+                  "1 to max_revolutions");
+    if (!(l.optimal_width_chords > 0.0) || !std::isfinite(l.optimal_width_chords))
+      bad_setting("line.optimal_width_chords", round_trip_text(l.optimal_width_chords),
+                  "the optimal Gaussian core in chords, > 0 (0.25: Martinez-Tossas et al. 2017)");
+    if (!(l.correction_relaxation > 0.0 && l.correction_relaxation <= 1.0))
+      bad_setting("line.correction_relaxation", round_trip_text(l.correction_relaxation),
+                  "0 < relaxation <= 1 (the fraction of the new correction taken per step)");
+    if (!(l.periodic_tolerance > 0.0))
+      bad_setting("line.periodic_tolerance", round_trip_text(l.periodic_tolerance),
+                  "a tolerance > 0");
+    if (s.refinement.levels > 0)
+      bad_setting("refinement.levels", std::to_string(s.refinement.levels),
+                  "0 with actuator lines (lines on refined levels are not supported yet)");
+    if (!s.bodies.empty())
+      bad_setting("bodies", std::to_string(s.bodies.size()) + " bodies",
+                  "none with actuator lines (not supported yet)");
+  }
   if (s.refinement.levels < 0 || s.refinement.levels > 3)
     bad_setting("refinement.levels", std::to_string(s.refinement.levels),
                 "0 (uniform lattice) to 3 refinement levels");
@@ -174,7 +214,7 @@ double relaxation_time_for(const DiskFlowSettings& s, const UnitInputs& u) {
   const double u_ref = u.wind_speed_m_s + 2.0 * u.induced_velocity_m_s;
   if (!(u_ref > 0.0)) return s.relaxation_time;  // UnitConversion reports the missing scale
   const double tau =
-      0.5 + 3.0 * (v_ref / u_ref) * s.cells_per_radius * s.max_lattice_velocity / s.reynolds_number;
+      0.5 + 3.0 * (v_ref / u_ref) * s.cells_per_radius * u.max_lattice_velocity / s.reynolds_number;
   if (!(tau <= 2.0))
     bad_setting("reynolds_number", round_trip_text(s.reynolds_number),
                 "a Reynolds number that gives a relaxation time <= 2 (it gives " +
@@ -207,6 +247,15 @@ UnitConversion make_units(const DiskFlowSettings& s, const airloads::FlowConditi
             std::fabs(thrust_estimate_N[n]), rotors[n].disk_area_m2(), c.atmosphere.density_kg_m3));
   }
   u.max_lattice_velocity = s.max_lattice_velocity;
+  if (s.rotor_model == RotorModel::actuator_line) {
+    // dt = u_lat dx / u_ref, so a blade point at V moves V u_lat / u_ref cells per step: lower
+    // the velocity scale until that is within the limit (the flow speeds then sit lower in the
+    // lattice's velocity range, and more steps make a revolution).
+    const double u_ref = u.wind_speed_m_s + 2.0 * u.induced_velocity_m_s;
+    const double tip_cells = s.line.blade_speed_m_s * u.max_lattice_velocity / u_ref;
+    if (u_ref > 0.0 && tip_cells > s.line.tip_cells_per_step)
+      u.max_lattice_velocity *= s.line.tip_cells_per_step / tip_cells;
+  }
   u.relaxation_time = s.reynolds_number > 0.0 ? relaxation_time_for(s, u) : s.relaxation_time;
   u.smagorinsky_constant = s.smagorinsky_constant;
   u.density_kg_m3 = c.atmosphere.density_kg_m3;
@@ -664,6 +713,22 @@ PackedAverage packed_average(const std::deque<Eigen::VectorXd>& samples, std::si
 }
 
 }  // namespace
+
+void ActuatorDiskFlow::check_rotor_states(const std::vector<airloads::RotorDiskState>& rotors,
+                                          const std::string& caller) const {
+  if (rotors.size() != geometry_.size())
+    throw LbmInputError("", "rotors", std::to_string(rotors.size()) + " rotor states",
+                        std::to_string(geometry_.size()) + " (as at construction)");
+  for (std::size_t n = 0; n < rotors.size(); ++n) {
+    const std::string where = "rotors[" + std::to_string(n) + "]";
+    airloads::validate(rotors[n], caller + " " + where);
+    if (!same_geometry(rotors[n].geometry, geometry_[n]))
+      throw LbmInputError("", where + ".geometry", rotors[n].geometry.name,
+                          "the radius, hub position, shaft tilts and rotation the flow was built "
+                          "with (rotor '" +
+                              geometry_[n].name + "')");
+  }
+}
 
 DiskFlowRun ActuatorDiskFlow::run(const std::vector<airloads::RotorDiskState>& rotors,
                                   DiskLoadMode mode,

@@ -23,6 +23,7 @@
 #include "airloads/actuator_disk.hpp"
 #include "airloads/rotor_disk.hpp"
 #include "airloads/rotor_geometry.hpp"
+#include "solvers/lbm/actuator_line.hpp"
 #include "solvers/lbm/refinement.hpp"
 #include "solvers/lbm/shapes.hpp"
 #include "solvers/lbm/solver.hpp"
@@ -80,7 +81,48 @@ struct DiskFlowRefinement {
   }
 };
 
+// How the rotors act on the air (docs/actuator-lines.md).
+enum class RotorModel {
+  disk,          // the time-averaged actuator disk: a steady run per cycle
+  actuator_line  // one moving line per blade, loads from the blade elements every step; a run
+                 // marches revolutions until the phase-averaged loads repeat
+};
+std::string to_string(RotorModel model);
+
+// The actuator lines (rotor_model = actuator_line, run_lines()). The blade elements sit at the
+// exchange grid's stations; their loads come from the airfoil tables in the sampled velocity.
+struct ActuatorLineSettings {
+  ProjectionKernel kernel;  // widths in cells
+  SamplingOptions sampling;
+  // The rotor's tip-loss factor on the lift (its /tip_loss model, e.g. the papers' tanh, 000 eqs
+  // 12-13); false: none.
+  bool tip_loss = true;
+  // The filtered lifting-line correction of the kernel's smoothing (filtered_lifting_line.hpp):
+  // the velocity at each element gets u_opt - u_les of its blade's trailed vorticity, with the
+  // optimal core optimal_width_chords x chord and the lattice core of the kernel (ε, or
+  // sqrt(ε_c ε_t) for the anisotropic kernel). Computed from the previous step's circulation and
+  // relaxed, each step taking correction_relaxation of the new value (as in AMR-Wind's FLLC).
+  bool filtered_lifting_line = true;
+  double optimal_width_chords = 0.25;
+  double correction_relaxation = 0.1;
+  // The time step keeps the fastest blade point (tip speed + wind) below this many cells per
+  // step: the lattice velocity scale is lowered below max_lattice_velocity when the flow speeds
+  // alone would let the tip jump further (docs/actuator-lines.md "Time step").
+  double tip_cells_per_step = 0.5;
+  // The speed that limit applies to [m/s]: the largest tip speed plus the wind, given by the
+  // setup (the flow needs it before it sees a rotor state). > 0.
+  double blade_speed_m_s = 0.0;
+  int max_revolutions = 20;  // per run()
+  // c_CFD is the phase average over the last average_revolutions revolutions; the run is
+  // periodic when that average's thrust and c_CFD map change less than periodic_tolerance from
+  // the average over the average_revolutions before.
+  int average_revolutions = 1;
+  double periodic_tolerance = 2e-3;
+};
+
 struct DiskFlowSettings {
+  RotorModel rotor_model = RotorModel::disk;
+  ActuatorLineSettings line;
   int cells_per_radius = 16;                 // Delta x = R / cells_per_radius (level 0)
   Eigen::Vector3d domain_R{6.0, 6.0, 10.0};  // box edges in units of R (x, y, z of the case)
   // Where the centre of the rotors' hubs sits in the box, as a fraction of each edge from the
@@ -225,6 +267,18 @@ class ActuatorDiskFlow {
   DiskFlowRun run(const std::vector<airloads::RotorDiskState>& rotors, DiskLoadMode mode,
                   const std::function<void(const DiskFlowProgress&)>& progress = {});
 
+  // rotor_model = actuator_line: marches the flow with one actuator line per blade, each step
+  // placing the blade elements (the exchange grid's stations) from the rotor state's azimuth,
+  // pitch and flap, sampling the air there, evaluating their loads and projecting them, until
+  // the thrust and c_CFD map averaged over line.average_revolutions revolutions change less than
+  // line.periodic_tolerance from the average before (converged) or line.max_revolutions /
+  // max_steps is reached.
+  // Returns c_CFD and the inflow phase-averaged on the exchange grid over the last
+  // line.average_revolutions revolutions. The blades' azimuth follows the lattice's time step,
+  // so a run continued from a restart file continues the same motion.
+  DiskFlowRun run_lines(const std::vector<airloads::RotorDiskState>& rotors,
+                        const std::function<void(const DiskFlowProgress&)>& progress = {});
+
   // Air velocity (case frame, m/s) at a case-frame point, trilinear between cell centres.
   Eigen::Vector3d velocity_m_s(const Eigen::Vector3d& point_m) const;
 
@@ -245,6 +299,10 @@ class ActuatorDiskFlow {
 
  private:
   struct RotorCells;  // disk cells of one rotor (actuator_disk_flow.cpp)
+  // LbmInputError unless there is one state per rotor of the construction, each valid and with
+  // the geometry the flow was built with.
+  void check_rotor_states(const std::vector<airloads::RotorDiskState>& rotors,
+                          const std::string& caller) const;
   // Turns settings_.bodies into solids of the lattice (LbmInputError naming a body that holds
   // no cell).
   void add_bodies();

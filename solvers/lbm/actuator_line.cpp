@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
+#include <limits>
 #include <numbers>
 #include <string>
 
@@ -10,11 +12,17 @@
 namespace rotorcouple::lbm {
 namespace {
 
-double dot(const Vec3& a, const Vec3& b) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; }
+double dot(const Vec3& a, const Vec3& b) {
+  return a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
+}
 
-Vec3 minus(const Vec3& a, const Vec3& b) { return {a[0] - b[0], a[1] - b[1], a[2] - b[2]}; }
+Vec3 minus(const Vec3& a, const Vec3& b) {
+  return {a[0] - b[0], a[1] - b[1], a[2] - b[2]};
+}
 
-std::string where(std::size_t n) { return "actuator point " + std::to_string(n); }
+std::string where(std::size_t n) {
+  return "actuator point " + std::to_string(n);
+}
 
 void require_positive(double value, const std::string& location, const char* what) {
   if (!(value > 0.0) || !std::isfinite(value))
@@ -30,10 +38,10 @@ void require_frame(const ActuatorPoint& p, std::size_t n) {
     for (int b = a; b < 3; ++b) {
       const double expected = a == b ? 1.0 : 0.0;
       if (std::abs(dot(*axes[a], *axes[b]) - expected) > 1e-6)
-        throw LbmInputError("", where(n) + " axes",
-                            "chord/thickness/span axes with a.b = " +
-                                number_for_message(dot(*axes[a], *axes[b])),
-                            "an orthonormal frame (unit axes, mutually perpendicular, to 1e-6)");
+        throw LbmInputError(
+            "", where(n) + " axes",
+            "chord/thickness/span axes with a.b = " + number_for_message(dot(*axes[a], *axes[b])),
+            "an orthonormal frame (unit axes, mutually perpendicular, to 1e-6)");
     }
 }
 
@@ -140,6 +148,41 @@ std::span<const double> KernelStencil::weights_of(std::size_t n) const {
   return std::span<const double>(weights).subspan(offsets[n], offsets[n + 1] - offsets[n]);
 }
 
+namespace {
+
+// Fills distinct_cells and slots through a dense slot table over the supports' bounding box
+// (the rotor disks and a kernel's reach: a few ten thousand cells), linear in the entries.
+void index_distinct_cells(KernelStencil& s) {
+  s.distinct_cells.clear();
+  s.slots.assign(s.cells.size(), 0);
+  if (s.cells.empty()) return;
+  CellIndex lo = s.cells.front(), hi = s.cells.front();
+  for (const CellIndex& c : s.cells)
+    for (std::size_t a = 0; a < 3; ++a) {
+      lo[a] = std::min(lo[a], c[a]);
+      hi[a] = std::max(hi[a], c[a]);
+    }
+  const std::size_t nx = static_cast<std::size_t>(hi[0] - lo[0] + 1);
+  const std::size_t ny = static_cast<std::size_t>(hi[1] - lo[1] + 1);
+  const std::size_t nz = static_cast<std::size_t>(hi[2] - lo[2] + 1);
+  constexpr std::uint32_t none = std::numeric_limits<std::uint32_t>::max();
+  std::vector<std::uint32_t> table(nx * ny * nz, none);
+  for (std::size_t m = 0; m < s.cells.size(); ++m) {
+    const CellIndex& c = s.cells[m];
+    const std::size_t at =
+        (static_cast<std::size_t>(c[2] - lo[2]) * ny + static_cast<std::size_t>(c[1] - lo[1])) *
+            nx +
+        static_cast<std::size_t>(c[0] - lo[0]);
+    if (table[at] == none) {
+      table[at] = static_cast<std::uint32_t>(s.distinct_cells.size());
+      s.distinct_cells.push_back(c);
+    }
+    s.slots[m] = table[at];
+  }
+}
+
+}  // namespace
+
 KernelStencil build_kernel_stencil(std::span<const ActuatorPoint> points,
                                    const ProjectionKernel& kernel, const GridSize& size) {
   validate_kernel(kernel);
@@ -155,7 +198,8 @@ KernelStencil build_kernel_stencil(std::span<const ActuatorPoint> points,
     int lo[3], hi[3];
     for (std::size_t a = 0; a < 3; ++a) {
       lo[a] = std::max(0, static_cast<int>(std::ceil(p.position[a] - h[a])));
-      hi[a] = std::min(size[static_cast<int>(a)] - 1, static_cast<int>(std::floor(p.position[a] + h[a])));
+      hi[a] = std::min(size[static_cast<int>(a)] - 1,
+                       static_cast<int>(std::floor(p.position[a] + h[a])));
     }
     const std::size_t first = s.cells.size();
     double sum = 0.0;
@@ -170,17 +214,24 @@ KernelStencil build_kernel_stencil(std::span<const ActuatorPoint> points,
           sum += w;
         }
     if (!(sum > 0.0))
-      throw LbmInputError("", where(n) + " position",
-                          "(" + number_for_message(p.position[0]) + ", " +
-                              number_for_message(p.position[1]) + ", " +
-                              number_for_message(p.position[2]) + ")",
-                          "an element whose kernel reaches a cell of the " +
-                              std::to_string(size.nx) + " x " + std::to_string(size.ny) + " x " +
-                              std::to_string(size.nz) + " box");
+      throw LbmInputError(
+          "", where(n) + " position",
+          "(" + number_for_message(p.position[0]) + ", " + number_for_message(p.position[1]) +
+              ", " + number_for_message(p.position[2]) + ")",
+          "an element whose kernel reaches a cell of the " + std::to_string(size.nx) + " x " +
+              std::to_string(size.ny) + " x " + std::to_string(size.nz) + " box" +
+              (kernel.type == ProjectionKernelType::curve_embedded
+                   ? " (the curve-embedded kernel gives an element only the cells whose span "
+                     "coordinate falls in its interval: this one is " +
+                         number_for_message(p.span_width) +
+                         " cells wide; narrower elements need a Gaussian kernel)"
+                   : std::string()));
     // The discrete normalisation: the fluid receives exactly the element's force.
-    for (std::size_t m = first; m < s.weights.size(); ++m) s.weights[m] /= sum;
+    for (std::size_t m = first; m < s.weights.size(); ++m)
+      s.weights[m] /= sum;
     s.offsets.push_back(s.cells.size());
   }
+  index_distinct_cells(s);
   return s;
 }
 
@@ -189,15 +240,16 @@ std::vector<CellForce> project_forces(std::span<const ActuatorPoint> points,
   if (stencil.points() != points.size())
     throw LbmInputError("", "actuator stencil", std::to_string(stencil.points()) + " elements",
                         "the stencil of the same " + std::to_string(points.size()) + " elements");
-  std::vector<CellForce> forces;
-  forces.reserve(stencil.cells.size());
+  std::vector<CellForce> forces(stencil.distinct_cells.size());
+  for (std::size_t d = 0; d < forces.size(); ++d)
+    forces[d].cell = stencil.distinct_cells[d];
   for (std::size_t n = 0; n < points.size(); ++n) {
-    const auto cells = stencil.cells_of(n);
-    const auto weights = stencil.weights_of(n);
-    for (std::size_t m = 0; m < cells.size(); ++m) {
-      const double w = weights[m];
-      const Vec3& f = points[n].force;
-      forces.push_back({cells[m], {w * f[0], w * f[1], w * f[2]}});
+    const Vec3& f = points[n].force;
+    for (std::size_t m = stencil.offsets[n]; m < stencil.offsets[n + 1]; ++m) {
+      const double w = stencil.weights[m];
+      Vec3& to = forces[stencil.slots[m]].force;
+      for (std::size_t a = 0; a < 3; ++a)
+        to[a] += w * f[a];
     }
   }
   return forces;
@@ -205,14 +257,25 @@ std::vector<CellForce> project_forces(std::span<const ActuatorPoint> points,
 
 namespace {
 
-Vec3 kernel_sample(const Solver& solver, const KernelStencil& stencil, std::size_t n) {
+// The velocity of every distinct cell of the stencil, once.
+std::vector<Vec3> distinct_velocities(const Solver& solver, const KernelStencil& stencil) {
+  std::vector<Vec3> v(stencil.distinct_cells.size());
+  const auto n = static_cast<std::int64_t>(v.size());
+  for (std::int64_t d = 0; d < n; ++d) {
+    const CellIndex& c = stencil.distinct_cells[static_cast<std::size_t>(d)];
+    v[static_cast<std::size_t>(d)] =
+        solver.sample({double(c[0]), double(c[1]), double(c[2])}).velocity;
+  }
+  return v;
+}
+
+Vec3 kernel_sample(const KernelStencil& stencil, const std::vector<Vec3>& velocities,
+                   std::size_t n) {
   Vec3 u{};
-  const auto cells = stencil.cells_of(n);
-  const auto weights = stencil.weights_of(n);
-  for (std::size_t m = 0; m < cells.size(); ++m) {
-    const CellIndex& c = cells[m];
-    const Vec3 v = solver.sample({double(c[0]), double(c[1]), double(c[2])}).velocity;
-    for (std::size_t a = 0; a < 3; ++a) u[a] += weights[m] * v[a];
+  for (std::size_t m = stencil.offsets[n]; m < stencil.offsets[n + 1]; ++m) {
+    const Vec3& v = velocities[stencil.slots[m]];
+    for (std::size_t a = 0; a < 3; ++a)
+      u[a] += stencil.weights[m] * v[a];
   }
   return u;
 }
@@ -233,7 +296,8 @@ Vec3 chord_disk_sample(const Solver& solver, const ActuatorPoint& p, const Sampl
       for (std::size_t a = 0; a < 3; ++a)
         x[a] = p.position[a] + cc * p.chord_axis[a] + ct * p.thickness_axis[a];
       const Vec3 v = solver.sample(x).velocity;
-      for (std::size_t a = 0; a < 3; ++a) u[a] += weight * v[a];
+      for (std::size_t a = 0; a < 3; ++a)
+        u[a] += weight * v[a];
     }
   }
   return u;
@@ -254,14 +318,19 @@ std::vector<Vec3> sample_velocities(const Solver& solver, std::span<const Actuat
                             std::to_string(options.chord_disk_azimuths) + " azimuths",
                         ">= 1 ring and an even number >= 2 of azimuths (the symmetry that makes "
                         "the mean exact for a linear field)");
+  const std::vector<Vec3> cell_velocities = options.method == VelocitySampling::kernel
+                                                ? distinct_velocities(solver, stencil)
+                                                : std::vector<Vec3>();
   std::vector<Vec3> u(points.size());
-  for (std::size_t n = 0; n < points.size(); ++n) {
+  const auto count = static_cast<std::int64_t>(points.size());
+  for (std::int64_t q = 0; q < count; ++q) {
+    const auto n = static_cast<std::size_t>(q);
     switch (options.method) {
       case VelocitySampling::point:
         u[n] = solver.sample(points[n].position).velocity;
         break;
       case VelocitySampling::kernel:
-        u[n] = kernel_sample(solver, stencil, n);
+        u[n] = kernel_sample(stencil, cell_velocities, n);
         break;
       case VelocitySampling::chord_disk:
         u[n] = chord_disk_sample(solver, points[n], options);

@@ -28,6 +28,7 @@
 //               its span axis (000 §2.4: averages out the kernel's own induced vortex).
 
 #include <cstddef>
+#include <cstdint>
 #include <span>
 #include <string_view>
 #include <vector>
@@ -40,13 +41,13 @@ namespace rotorcouple::lbm {
 // One blade element of an actuator line, in lattice units (lengths in cells, the force as
 // momentum per cell volume and step, as CellForce).
 struct ActuatorPoint {
-  Vec3 position{};           // the element's force point (quarter chord), lattice coordinates
-  Vec3 chord_axis{};         // unit, leading to trailing edge
-  Vec3 thickness_axis{};     // unit, normal to chord and span (suction side positive)
-  Vec3 span_axis{};          // unit, root to tip
-  double span_width = 1.0;   // Δb: the element's extent along the span (cells), > 0
-  double chord = 1.0;        // chord (cells), > 0: radius of the chord-disk sampling
-  Vec3 force{};              // force of the element on the fluid
+  Vec3 position{};          // the element's force point (quarter chord), lattice coordinates
+  Vec3 chord_axis{};        // unit, leading to trailing edge
+  Vec3 thickness_axis{};    // unit, normal to chord and span (suction side positive)
+  Vec3 span_axis{};         // unit, root to tip
+  double span_width = 1.0;  // Δb: the element's extent along the span (cells), > 0
+  double chord = 1.0;       // chord (cells), > 0: radius of the chord-disk sampling
+  Vec3 force{};             // force of the element on the fluid
 };
 
 enum class ProjectionKernelType { isotropic_gaussian, curve_embedded, anisotropic_gaussian };
@@ -73,6 +74,12 @@ struct KernelStencil {
   std::vector<CellIndex> cells;
   std::vector<double> weights;
   std::vector<std::size_t> offsets;  // size points + 1
+  // The distinct cells of all the supports, and for every entry m its place among them
+  // (distinct_cells[slots[m]] == cells[m]). Neighbouring elements share most of their support
+  // (an element a third of a cell wide, a support seven cells along the span), so sampling and
+  // projection work per distinct cell: the solver sees each cell once.
+  std::vector<CellIndex> distinct_cells;
+  std::vector<std::uint32_t> slots;
 
   std::size_t points() const { return offsets.empty() ? 0 : offsets.size() - 1; }
   std::span<const CellIndex> cells_of(std::size_t n) const;
@@ -84,8 +91,9 @@ struct KernelStencil {
 KernelStencil build_kernel_stencil(std::span<const ActuatorPoint> points,
                                    const ProjectionKernel& kernel, const GridSize& size);
 
-// The elements' forces on their stencils' cells, ready for Solver::set_forces (which sums a cell
-// listed by several elements). Σ over the result = Σ of the elements' forces, to rounding.
+// The elements' forces summed on the stencil's distinct cells (one entry per cell, in
+// distinct_cells order), ready for Solver::set_forces. Σ over the result = Σ of the elements'
+// forces, to rounding.
 std::vector<CellForce> project_forces(std::span<const ActuatorPoint> points,
                                       const KernelStencil& stencil);
 

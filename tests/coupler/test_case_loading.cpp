@@ -34,6 +34,8 @@ const std::filesystem::path uh60a = source_dir / "examples/uh60a/forward-flight-
 const std::filesystem::path full_case = data_dir / "cases/full.json";
 const std::filesystem::path inflow_case = data_dir / "cases/inflow_coupling.json";
 const std::filesystem::path relative_case = data_dir / "cases/subdir/relative_paths.json";
+const std::filesystem::path actuator_line_case =
+    source_dir / "examples/actuator-line/caradonna-tung-8deg.json";
 
 using rotorcouple::airloads::rad_per_deg;
 
@@ -686,7 +688,8 @@ std::map<std::string, DocumentedKey> documented_keys() {
 
 TEST(CaseDocumentation, EveryKeyReadIsDocumentedAsTheCodeReadsIt) {
   KeyCatalogue catalogue;
-  for (const auto& path : {caradonna_tung, uh60a, full_case, inflow_case, relative_case})
+  for (const auto& path :
+       {caradonna_tung, uh60a, full_case, inflow_case, relative_case, actuator_line_case})
     load_case(path, &catalogue);
   EXPECT_TRUE(catalogue.conflicts().empty())
       << "a key is read with different type/unit/default/range in different places: "

@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <map>
 #include <numbers>
 #include <set>
 #include <vector>
@@ -56,16 +57,54 @@ TEST(ActuatorLine, EveryKernelDeliversExactlyTheElementsForce) {
     ASSERT_EQ(s.points(), 2u);
     for (std::size_t n = 0; n < 2; ++n) {
       double sum = 0.0;
-      for (double w : s.weights_of(n)) sum += w;
+      for (double w : s.weights_of(n))
+        sum += w;
       EXPECT_NEAR(sum, 1.0, 1e-14) << to_string(type);
       for (const CellIndex& c : s.cells_of(n))
-        for (int a = 0; a < 3; ++a) ASSERT_TRUE(c[a] >= 0 && c[a] < 24);
+        for (int a = 0; a < 3; ++a)
+          ASSERT_TRUE(c[a] >= 0 && c[a] < 24);
     }
     Vec3 total{};
     for (const CellForce& f : project_forces(points, s))
-      for (std::size_t a = 0; a < 3; ++a) total[a] += f.force[a];
+      for (std::size_t a = 0; a < 3; ++a)
+        total[a] += f.force[a];
     for (std::size_t a = 0; a < 3; ++a)
       EXPECT_NEAR(total[a], points[0].force[a] + points[1].force[a], 1e-17) << to_string(type);
+  }
+}
+
+TEST(ActuatorLine, OverlappingSupportsAreProjectedOncePerDistinctCell) {
+  // Ten elements a third of a cell apart share most of their supports: the stencil lists each
+  // cell once among distinct_cells, and a cell's projected force is the sum of every element's
+  // share in it (checked against a sum by cell index). The Gaussian kernels only: the
+  // curve-embedded kernel needs elements a cell wide (CurveEmbeddedGivesEachCell...).
+  const GridSize size{32, 32, 24};
+  std::vector<ActuatorPoint> line;
+  for (int n = 0; n < 10; ++n) {
+    ActuatorPoint p = element({12.2 + n / 3.0, 15.6, 11.3}, 0.0, 0.15);
+    p.span_width = 1.0 / 3.0;
+    p.force = {1e-4 * n, -2e-4, 3e-4 + 1e-5 * n};
+    line.push_back(p);
+  }
+  for (ProjectionKernelType type :
+       {ProjectionKernelType::isotropic_gaussian, ProjectionKernelType::anisotropic_gaussian}) {
+    const KernelStencil s = build_kernel_stencil(line, kernel_of(type), size);
+    ASSERT_EQ(s.slots.size(), s.cells.size());
+    std::set<CellIndex> distinct(s.distinct_cells.begin(), s.distinct_cells.end());
+    EXPECT_EQ(distinct.size(), s.distinct_cells.size()) << to_string(type);
+    std::map<CellIndex, Vec3> expected;
+    for (std::size_t n = 0; n < line.size(); ++n)
+      for (std::size_t m = s.offsets[n]; m < s.offsets[n + 1]; ++m) {
+        ASSERT_EQ(s.distinct_cells[s.slots[m]], s.cells[m]);
+        for (std::size_t a = 0; a < 3; ++a)
+          expected[s.cells[m]][a] += s.weights[m] * line[n].force[a];
+      }
+    const std::vector<CellForce> forces = project_forces(line, s);
+    ASSERT_EQ(forces.size(), expected.size()) << to_string(type);
+    for (const CellForce& f : forces)
+      for (std::size_t a = 0; a < 3; ++a)
+        EXPECT_NEAR(f.force[a], expected.at(f.cell)[a], 1e-19) << to_string(type);
+    EXPECT_LT(s.distinct_cells.size() * 3, s.cells.size()) << to_string(type);
   }
 }
 
@@ -83,7 +122,8 @@ Moments moments(const ActuatorPoint& p, const KernelStencil& s) {
   for (std::size_t q = 0; q < cells.size(); ++q)
     for (std::size_t a = 0; a < 3; ++a) {
       double x = 0.0;
-      for (std::size_t b = 0; b < 3; ++b) x += (cells[q][b] - p.position[b]) * (*axes[a])[b];
+      for (std::size_t b = 0; b < 3; ++b)
+        x += (cells[q][b] - p.position[b]) * (*axes[a])[b];
       m.centroid_offset[a] += weights[q] * x;
       m.variance[a] += weights[q] * x * x;
     }
@@ -136,7 +176,8 @@ TEST(ActuatorLine, CurveEmbeddedGivesEachCellToOneElementOfItsLine) {
   const KernelStencil st =
       build_kernel_stencil(line, kernel_of(ProjectionKernelType::curve_embedded), size);
   std::set<CellIndex> seen;
-  for (const CellIndex& c : st.cells) EXPECT_TRUE(seen.insert(c).second) << c[0] << c[1] << c[2];
+  for (const CellIndex& c : st.cells)
+    EXPECT_TRUE(seen.insert(c).second) << c[0] << c[1] << c[2];
   // Within one element, the ratio of two cells' weights is the Gaussian of their distances.
   const auto cells = st.cells_of(5);
   const auto weights = st.weights_of(5);
@@ -207,8 +248,7 @@ TEST(ActuatorLine, TheFluidGainsTheLinesMomentumEveryStep) {
   solver->step(10);
   const Vec3 after = solver->total_momentum();
   for (std::size_t a = 0; a < 3; ++a)
-    EXPECT_NEAR(after[a] - before[a], 10.0 * (points[0].force[a] + points[1].force[a]), 1e-13)
-        << a;
+    EXPECT_NEAR(after[a] - before[a], 10.0 * (points[0].force[a] + points[1].force[a]), 1e-13) << a;
 }
 
 TEST(ActuatorLine, BadElementsAndKernelsAreInputErrors) {
