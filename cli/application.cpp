@@ -47,7 +47,8 @@ const std::vector<Command>& commands() {
        {1, 1, {"json"}, {"set", "command", "output", "jobs"}},
        run_sweep},
       {"bench",
-       "bench lbm [--cells N] [--threads T] [--precision double|float] [--json]\n"
+       "bench lbm [--cells N] [--threads T] [--precision double|float] [--refined | --lines] "
+       "[--json]\n"
        "  bench fv [--cells N] [--steps MAX] [--threads T] [--json]\n"
        "  bench comprehensive [CASE.json | --airfoil TABLE] [--repeats K] [--json]",
        "lattice-Boltzmann kernel speed (MLUPS) on an N^3 periodic box; finite-volume hover disk "
@@ -55,7 +56,7 @@ const std::vector<Command>& commands() {
        "periodic rotor response (ms)",
        {1,
         2,
-        {"json", "forced-disk", "refined"},
+        {"json", "forced-disk", "refined", "lines"},
         {"cells", "threads", "precision", "steps", "repeats", "smagorinsky", "airfoil"}},
        run_bench},
       {"serve-request",

@@ -1,5 +1,6 @@
 // rotorcouple bench lbm [--cells N] [--threads T] [--precision double|float] [--steps S]
-//                       [--repeats K] [--smagorinsky C] [--forced-disk] [--refined] [--json]
+//                       [--repeats K] [--smagorinsky C] [--forced-disk] [--refined] [--lines]
+//                       [--json]
 // Kernel speed in million lattice-cell updates per second (DESIGN.md §5).
 // rotorcouple bench comprehensive [CASE.json | --airfoil TABLE] [--repeats K] [--json]
 // Thread CPU time of one periodic response with loads (issue 3: 4 blades x 40 elements x 72
@@ -115,6 +116,10 @@ int run_bench(const Arguments& args, std::ostream& out, std::ostream& /*err*/) {
   options.repeats = static_cast<int>(checked(args, "repeats", 3, 1, 100));
   options.forced_disk = args.flag("forced-disk");
   options.refined = args.flag("refined");  // one refinement level over the middle half
+  options.lines = args.flag("lines");      // four turning actuator lines
+  if (options.refined && options.lines)
+    throw InputError("", "command line", "--refined --lines",
+                     "one of them (lines on refined levels are not supported yet)");
   if (const auto cs = args.number("smagorinsky")) {
     if (*cs < 0.0 || *cs > 1.0)
       throw InputError("", "command line", "--smagorinsky " + std::to_string(*cs),
@@ -137,6 +142,10 @@ int run_bench(const Arguments& args, std::ostream& out, std::ostream& /*err*/) {
       out << "refined (one level over the middle half): " << r.mlups
           << " MLUPS counted per real cell update, " << r.fine_equivalent_mlups
           << " MLUPS per fine-equivalent cell\n";
+    if (r.line_elements > 0)
+      out << "actuator lines: " << r.line_elements << " elements, " << r.line_cells
+          << " distinct stencil cells per step, " << 100.0 * r.line_time_fraction
+          << " % of the step time (stencil, sampling, projection)\n";
   }
   return exit_success;
 }

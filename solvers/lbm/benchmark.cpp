@@ -9,6 +9,7 @@
 #include <sstream>
 #include <vector>
 
+#include "solvers/lbm/actuator_line.hpp"
 #include "solvers/lbm/refinement.hpp"
 
 namespace rotorcouple::lbm {
@@ -104,10 +105,77 @@ BenchmarkResult run_refined_benchmark(const BenchmarkOptions& options) {
   return r;
 }
 
+// The periodic cube with four turning actuator lines (BenchmarkOptions::lines).
+BenchmarkResult run_lines_benchmark(const BenchmarkOptions& options) {
+  const int n = options.cells_per_side;
+  SolverConfig config;
+  config.size = {n, n, n};
+  config.precision = options.precision;
+  config.relaxation_time = 0.52;
+  config.smagorinsky_constant = options.smagorinsky_constant;
+  config.threads = options.threads > 0 ? options.threads : omp_get_max_threads();
+  config.divergence_check_interval = 0;
+  auto solver = Solver::create(config);
+  solver->initialize([&](const CellIndex& c) { return taylor_green_state(n, c[0], c[1], c[2]); });
+  const double radius = n / 4.0, omega = 0.5 / radius;  // tip: half a cell per step
+  constexpr int blades = 4, per_blade = 40;
+  const ProjectionKernel kernel;
+  std::vector<ActuatorPoint> points(blades * per_blade);
+  std::int64_t step = 0;
+  double line_seconds = 0.0, cells = 0.0;
+  auto line_step = [&] {
+    const auto t0 = std::chrono::steady_clock::now();
+    for (int b = 0; b < blades; ++b) {
+      const double psi = omega * static_cast<double>(step) + 2.0 * std::numbers::pi * b / blades;
+      const double c = std::cos(psi), s = std::sin(psi);
+      for (int i = 0; i < per_blade; ++i) {
+        ActuatorPoint& p = points[static_cast<std::size_t>(b * per_blade + i)];
+        const double r = radius * (0.2 + 0.8 * (i + 0.5) / per_blade);
+        p.position = {n / 2.0 + r * c, n / 2.0 + r * s, n / 2.0};
+        p.span_axis = {c, s, 0.0};
+        p.chord_axis = {s, -c, 0.0};  // trailing edge behind the motion
+        p.thickness_axis = {0.0, 0.0, 1.0};
+        p.span_width = 0.8 * radius / per_blade;
+        p.chord = 0.07 * radius;
+      }
+    }
+    const KernelStencil stencil = build_kernel_stencil(points, kernel, config.size);
+    const std::vector<Vec3> u = sample_velocities(*solver, points, stencil);
+    // A load from the sample, as a blade element's is: a push down and a drag of the air.
+    for (std::size_t q = 0; q < points.size(); ++q)
+      points[q].force = {-1e-3 * u[q][0], -1e-3 * u[q][1], -1e-6};
+    solver->set_forces(project_forces(points, stencil));
+    cells += static_cast<double>(stencil.distinct_cells.size());
+    line_seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  };
+  std::int64_t line_steps = 0;
+  double total_seconds = 0.0;
+  const Timing t = time_steps(options, 4, 2, [&](int k) {
+    const auto t0 = std::chrono::steady_clock::now();
+    for (int q = 0; q < k; ++q) {
+      line_step();
+      solver->step(1);
+      ++step;
+      ++line_steps;
+    }
+    total_seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  });
+  solver->check_divergence();
+  BenchmarkResult r = timed_result(options, config.threads, t);
+  r.cells = config.size.cells();
+  r.mlups = static_cast<double>(r.cells) * t.steps / t.seconds / 1e6;
+  r.line_elements = static_cast<int>(points.size());
+  r.line_cells = cells / static_cast<double>(line_steps);
+  // Over every step run (warm-up and repeats): the lines' share of the wall time.
+  r.line_time_fraction = line_seconds / total_seconds;
+  return r;
+}
+
 }  // namespace
 
 BenchmarkResult run_kernel_benchmark(const BenchmarkOptions& options) {
   if (options.refined) return run_refined_benchmark(options);
+  if (options.lines) return run_lines_benchmark(options);
   const int n = options.cells_per_side;
   SolverConfig config;
   config.size = {n, n, n};
@@ -163,6 +231,9 @@ std::string to_json(const BenchmarkResult& r) {
     << ", \"forced_cells\": " << r.forced_cells
     << ", \"smagorinsky_constant\": " << r.smagorinsky_constant;
   if (r.refined) s << ", \"refined\": true, \"fine_equivalent_mlups\": " << r.fine_equivalent_mlups;
+  if (r.line_elements > 0)
+    s << ", \"line_elements\": " << r.line_elements << ", \"line_cells\": " << r.line_cells
+      << ", \"line_time_fraction\": " << r.line_time_fraction;
   s << "}";
   return s.str();
 }

@@ -22,6 +22,11 @@ struct BenchmarkOptions {
   // Grid refinement (refinement.hpp): the cube is level 0 and one finer level covers its middle
   // half along every axis (an eighth of the volume at twice the resolution).
   bool refined = false;
+  // Actuator lines (actuator_line.hpp): four blades of radius n/4 turning in the plane z = n/2
+  // with the tip at half a cell per step, 40 elements per blade from 0.2 R, the default
+  // anisotropic kernel and kernel sampling. Every step places the lines, builds the stencil,
+  // samples the air and projects the forces (what run_lines does besides the blade elements).
+  bool lines = false;
 };
 
 struct BenchmarkResult {
@@ -43,6 +48,11 @@ struct BenchmarkResult {
   // the whole cube ((2n)^3 cells, two steps) in the same time; cells is the real cells.
   bool refined = false;
   double fine_equivalent_mlups = 0.0;
+  // Lines: the elements, the mean distinct stencil cells per step, and the share of the step's
+  // wall time spent on the lines (stencil, sampling, projection).
+  int line_elements = 0;
+  double line_cells = 0.0;
+  double line_time_fraction = 0.0;
 };
 
 BenchmarkResult run_kernel_benchmark(const BenchmarkOptions& options);

@@ -94,6 +94,19 @@ TEST(Cli, BenchLbmPrintsTheContractKeys) {
   EXPECT_EQ(run_cli({"bench", "warp-drive"}).status, 2);  // no such benchmark
 }
 
+TEST(Cli, BenchLbmWithLinesReportsTheLines) {
+  // Four blades of 40 elements in a 32-cell cube: the contract keys of the line benchmark.
+  const CliRun r = run_cli({"bench", "lbm", "--cells", "32", "--threads", "1", "--steps", "4",
+                            "--repeats", "1", "--lines", "--json"});
+  ASSERT_EQ(r.status, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j.at("line_elements").get<int>(), 160);
+  EXPECT_GT(j.at("line_cells").get<double>(), 160.0);
+  const double fraction = j.at("line_time_fraction").get<double>();
+  EXPECT_TRUE(fraction > 0.0 && fraction < 1.0) << fraction;
+  EXPECT_EQ(run_cli({"bench", "lbm", "--lines", "--refined"}).status, 2);
+}
+
 TEST(Cli, TrimHoverMeetsTheThrustTarget) {
   // Caradonna-Tung 8 deg example: collective trimmed to the measured CT = 0.00459 (its
   // tolerance in the case is what "converged" means); the reported CT must be within it.
