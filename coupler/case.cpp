@@ -1217,6 +1217,11 @@ CfdSettings read_cfd(std::optional<JsonObjectReader> in, const std::filesystem::
       "tip_treatment", "tip and root treatment of the built-in CFD's blade elements"));
   if (auto lbm = in->optional_object("lbm", "lattice-Boltzmann settings"))
     s.lbm = read_lbm(std::move(*lbm));
+  // The disk's tip treatment means nothing to actuator lines: say so rather than ignore it.
+  if (s.lbm && s.lbm->rotor_model == LbmRotorModel::actuator_line)
+    in->forbid("tip_treatment",
+               "it treats the actuator disk's tips; actuator lines take "
+               "/cfd/lbm/actuator_line/tip_loss and /cfd/lbm/actuator_line/smoothing_correction");
   if (auto fv = in->optional_object("fv", "finite-volume settings")) s.fv = read_fv(std::move(*fv));
   if (auto file = in->optional_object("file", "external CFD through the file adapter"))
     s.file = read_file_adapter(std::move(*file), directory);

@@ -240,6 +240,60 @@ TEST(CfdSetup, LbmRefinementKeysReachTheFlowAndBadOnesNameTheirPointer) {
               "/cfd/lbm/refinement");
 }
 
+TEST(CfdSetup, ActuatorLineKeysReachTheFlowAndBadOnesNameTheirPointer) {
+  const Case c =
+      parse(case_text("cosine", R"({"solver": "lbm", "lbm": {"rotor_model": "actuator-line",
+      "actuator_line": {"kernel": "isotropic-gaussian", "kernel_width_cells": 1.5,
+      "sampling": "chord-disk", "tip_loss": false,
+      "smoothing_correction": {"optimal_core_chords": 0.3, "relaxation": 0.2},
+      "tip_cells_per_step": 0.25, "max_revolutions": 8, "average_revolutions": 2,
+      "periodic_tolerance": 0.01}}})"));
+  const lbm::DiskFlowSettings f = lbm_adapter_settings(c, lbm::DiskLoadMode::blade_element).flow;
+  EXPECT_EQ(f.rotor_model, lbm::RotorModel::actuator_line);
+  EXPECT_EQ(f.line.kernel.type, lbm::ProjectionKernelType::isotropic_gaussian);
+  EXPECT_EQ(f.line.kernel.width, 1.5);
+  EXPECT_EQ(f.line.sampling.method, lbm::VelocitySampling::chord_disk);
+  EXPECT_FALSE(f.line.tip_loss);
+  EXPECT_TRUE(f.line.filtered_lifting_line);  // the model's default
+  EXPECT_EQ(f.line.optimal_width_chords, 0.3);
+  EXPECT_EQ(f.line.correction_relaxation, 0.2);
+  EXPECT_EQ(f.line.tip_cells_per_step, 0.25);
+  EXPECT_EQ(f.line.max_revolutions, 8);
+  EXPECT_EQ(f.line.average_revolutions, 2);
+  EXPECT_EQ(f.line.periodic_tolerance, 0.01);
+  // The time step's speed: the case rotor's tip speed plus the flight speed.
+  EXPECT_DOUBLE_EQ(f.line.blade_speed_m_s, c.rotors.at(0).tip_speed_m_s() + c.flight.speed_m_s);
+  EXPECT_GT(c.flight.speed_m_s, 0.0);
+  // Defaults: the disk; lines with the anisotropic kernel and the correction on.
+  const Case d = parse(case_text("cosine", R"({"solver": "lbm"})"));
+  EXPECT_EQ(lbm_adapter_settings(d, lbm::DiskLoadMode::blade_element).flow.rotor_model,
+            lbm::RotorModel::disk);
+  auto rejected_at = [](const std::string& cfd, const std::string& pointer) {
+    try {
+      parse(case_text("cosine", cfd));
+      ADD_FAILURE() << "accepted " << cfd;
+    } catch (const CaseError& e) {
+      EXPECT_EQ(e.location().rfind(pointer, 0), 0u) << e.what();
+    }
+  };
+  rejected_at(R"({"solver": "lbm", "lbm": {"actuator_line": {}}})", "/cfd/lbm/actuator_line");
+  rejected_at(R"({"solver": "lbm", "lbm": {"rotor_model": "actuator-line",
+      "actuator_line": {"average_revolutions": 30}}})",
+              "/cfd/lbm/actuator_line/average_revolutions");
+  rejected_at(R"({"solver": "lbm", "lbm": {"rotor_model": "actuator-line",
+      "actuator_line": {"tip_cells_per_step": 1.5}}})",
+              "/cfd/lbm/actuator_line/tip_cells_per_step");
+  rejected_at(R"({"solver": "lbm", "lbm": {"rotor_model": "actuator-line",
+      "actuator_line": {"smoothing_correction": {"model": "vortex"}}}})",
+              "/cfd/lbm/actuator_line/smoothing_correction/model");
+  rejected_at(R"({"solver": "lbm", "lbm": {"rotor_model": "actuator-line",
+      "refinement": {"levels": 1}}})",
+              "/cfd/lbm/refinement");
+  rejected_at(R"({"solver": "lbm", "tip_treatment": {"model": "lift-factor"},
+      "lbm": {"rotor_model": "actuator-line"}})",
+              "/cfd/tip_treatment");
+}
+
 TEST(CfdSetup, TheDiskSmoothingInRadiiBecomesMetresOfTheLargestRotor) {
   // case_text's rotor has R = 1.143 m.
   const Case lbm = parse(
