@@ -1,10 +1,12 @@
 #include "solvers/lbm/actuator_line.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdint>
 #include <limits>
 #include <numbers>
+#include <optional>
 #include <string>
 
 #include "solvers/lbm/lbm_error.hpp"
@@ -104,6 +106,50 @@ double kernel_shape(const ActuatorPoint& p, const ProjectionKernel& k, const Vec
   return 0.0;
 }
 
+// The Gaussian kernels' exponent as a quadratic form q(d) = dᵀ M d (M = I/ε² isotropic,
+// Σ e_a e_aᵀ / ε_a² anisotropic): the support is q < cutoff².
+struct Quadric {
+  double m[3][3];
+  // Clips [i0, i1] to the cells of row (j, k) inside the support around `centre`; false if none.
+  bool row_interval(const Vec3& centre, int j, int k, int& i0, int& i1) const {
+    const double dy = j - centre[1], dz = k - centre[2];
+    const double b = m[0][1] * dy + m[0][2] * dz;
+    const double c = m[1][1] * dy * dy + 2.0 * m[1][2] * dy * dz + m[2][2] * dz * dz -
+                     ProjectionKernel::cutoff * ProjectionKernel::cutoff;
+    const double disc = b * b - m[0][0] * c;
+    if (!(disc > 0.0)) return false;
+    const double root = std::sqrt(disc);
+    // One cell of slack either side: kernel_shape makes the exact decision.
+    i0 = std::max(i0, static_cast<int>(std::floor(centre[0] + (-b - root) / m[0][0])) - 1);
+    i1 = std::min(i1, static_cast<int>(std::ceil(centre[0] + (-b + root) / m[0][0])) + 1);
+    return i0 <= i1;
+  }
+};
+
+std::optional<Quadric> gaussian_quadric(const ActuatorPoint& p, const ProjectionKernel& k) {
+  Quadric q{};
+  switch (k.type) {
+    case ProjectionKernelType::isotropic_gaussian:
+      for (int a = 0; a < 3; ++a)
+        q.m[a][a] = 1.0 / (k.width * k.width);
+      return q;
+    case ProjectionKernelType::anisotropic_gaussian: {
+      const std::array<std::pair<const Vec3*, double>, 3> axes{
+          {{&p.chord_axis, k.chord_width},
+           {&p.thickness_axis, k.thickness_width},
+           {&p.span_axis, k.span_width}}};
+      for (const auto& [e, width] : axes)
+        for (std::size_t a = 0; a < 3; ++a)
+          for (std::size_t b = 0; b < 3; ++b)
+            q.m[a][b] += (*e)[a] * (*e)[b] / (width * width);
+      return q;
+    }
+    case ProjectionKernelType::curve_embedded:
+      return std::nullopt;  // a slab along the span: the bounding box is visited
+  }
+  return std::nullopt;
+}
+
 void validate_kernel(const ProjectionKernel& k) {
   if (k.type == ProjectionKernelType::anisotropic_gaussian) {
     require_positive(k.chord_width, "actuator kernel chord_width", "kernel width");
@@ -166,27 +212,46 @@ void index_distinct_cells(KernelStencil& s) {
   const std::size_t ny = static_cast<std::size_t>(hi[1] - lo[1] + 1);
   const std::size_t nz = static_cast<std::size_t>(hi[2] - lo[2] + 1);
   constexpr std::uint32_t none = std::numeric_limits<std::uint32_t>::max();
-  std::vector<std::uint32_t> table(nx * ny * nz, none);
-  for (std::size_t m = 0; m < s.cells.size(); ++m) {
-    const CellIndex& c = s.cells[m];
-    const std::size_t at =
-        (static_cast<std::size_t>(c[2] - lo[2]) * ny + static_cast<std::size_t>(c[1] - lo[1])) *
-            nx +
-        static_cast<std::size_t>(c[0] - lo[0]);
-    if (table[at] == none) {
-      table[at] = static_cast<std::uint32_t>(s.distinct_cells.size());
-      s.distinct_cells.push_back(c);
-    }
-    s.slots[m] = table[at];
-  }
+  std::vector<std::uint32_t>& table = s.slot_table;
+  table.assign(nx * ny * nz, none);
+  auto at = [&](const CellIndex& c) {
+    return (static_cast<std::size_t>(c[2] - lo[2]) * ny + static_cast<std::size_t>(c[1] - lo[1])) *
+               nx +
+           static_cast<std::size_t>(c[0] - lo[0]);
+  };
+  for (const CellIndex& c : s.cells)
+    table[at(c)] = 0;
+  // Numbered in x-fastest order, the lattice's storage order: the solver's populations are then
+  // gathered in increasing address order.
+  std::uint32_t next = 0;
+  for (std::size_t z = 0; z < nz; ++z)
+    for (std::size_t y = 0; y < ny; ++y)
+      for (std::size_t x = 0; x < nx; ++x) {
+        std::uint32_t& slot = table[(z * ny + y) * nx + x];
+        if (slot == none) continue;
+        slot = next++;
+        s.distinct_cells.push_back({lo[0] + static_cast<int>(x), lo[1] + static_cast<int>(y),
+                                    lo[2] + static_cast<int>(z)});
+      }
+  for (std::size_t m = 0; m < s.cells.size(); ++m)
+    s.slots[m] = table[at(s.cells[m])];
 }
 
 }  // namespace
 
 KernelStencil build_kernel_stencil(std::span<const ActuatorPoint> points,
                                    const ProjectionKernel& kernel, const GridSize& size) {
-  validate_kernel(kernel);
   KernelStencil s;
+  rebuild_kernel_stencil(points, kernel, size, s);
+  return s;
+}
+
+void rebuild_kernel_stencil(std::span<const ActuatorPoint> points, const ProjectionKernel& kernel,
+                            const GridSize& size, KernelStencil& s) {
+  validate_kernel(kernel);
+  s.cells.clear();
+  s.weights.clear();
+  s.offsets.clear();
   s.offsets.reserve(points.size() + 1);
   s.offsets.push_back(0);
   for (std::size_t n = 0; n < points.size(); ++n) {
@@ -203,9 +268,14 @@ KernelStencil build_kernel_stencil(std::span<const ActuatorPoint> points,
     }
     const std::size_t first = s.cells.size();
     double sum = 0.0;
+    const std::optional<Quadric> quadric = gaussian_quadric(p, kernel);
     for (int k = lo[2]; k <= hi[2]; ++k)
-      for (int j = lo[1]; j <= hi[1]; ++j)
-        for (int i = lo[0]; i <= hi[0]; ++i) {
+      for (int j = lo[1]; j <= hi[1]; ++j) {
+        int i0 = lo[0], i1 = hi[0];
+        // The Gaussians' support is an ellipsoid: only its chord through this row is visited
+        // (a third of the bounding box's cells for the default anisotropic kernel).
+        if (quadric && !quadric->row_interval(p.position, j, k, i0, i1)) continue;
+        for (int i = i0; i <= i1; ++i) {
           const Vec3 d = minus({double(i), double(j), double(k)}, p.position);
           const double w = kernel_shape(p, kernel, d);
           if (w <= 0.0) continue;
@@ -213,6 +283,7 @@ KernelStencil build_kernel_stencil(std::span<const ActuatorPoint> points,
           s.weights.push_back(w);
           sum += w;
         }
+      }
     if (!(sum > 0.0))
       throw LbmInputError(
           "", where(n) + " position",
@@ -232,7 +303,6 @@ KernelStencil build_kernel_stencil(std::span<const ActuatorPoint> points,
     s.offsets.push_back(s.cells.size());
   }
   index_distinct_cells(s);
-  return s;
 }
 
 std::vector<CellForce> project_forces(std::span<const ActuatorPoint> points,

@@ -80,6 +80,7 @@ struct KernelStencil {
   // projection work per distinct cell: the solver sees each cell once.
   std::vector<CellIndex> distinct_cells;
   std::vector<std::uint32_t> slots;
+  std::vector<std::uint32_t> slot_table;  // scratch of the indexing, kept between rebuilds
 
   std::size_t points() const { return offsets.empty() ? 0 : offsets.size() - 1; }
   std::span<const CellIndex> cells_of(std::size_t n) const;
@@ -90,6 +91,9 @@ struct KernelStencil {
 // an orthonormal frame (to 1e-6), or an element whose support has no cell inside the box.
 KernelStencil build_kernel_stencil(std::span<const ActuatorPoint> points,
                                    const ProjectionKernel& kernel, const GridSize& size);
+// The same into `stencil`, reusing its storage (a moving line rebuilds it every step).
+void rebuild_kernel_stencil(std::span<const ActuatorPoint> points, const ProjectionKernel& kernel,
+                            const GridSize& size, KernelStencil& stencil);
 
 // The elements' forces summed on the stencil's distinct cells (one entry per cell, in
 // distinct_cells order), ready for Solver::set_forces. Σ over the result = Σ of the elements'

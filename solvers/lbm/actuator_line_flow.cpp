@@ -251,6 +251,7 @@ DiskFlowRun ActuatorDiskFlow::run_lines(
   };
 
   std::vector<ActuatorPoint> points;
+  KernelStencil stencil;  // rebuilt every step in the same storage
   std::vector<CellForce> forces;
   std::vector<ElementPlace> places;
   auto place = [&](double time_s) {
@@ -298,7 +299,7 @@ DiskFlowRun ActuatorDiskFlow::run_lines(
   while (steps < max_steps) {
     const double time_s = static_cast<double>(lattice_->time_step()) * dt;
     place(time_s);
-    const KernelStencil stencil = build_kernel_stencil(points, ls.kernel, size);
+    rebuild_kernel_stencil(points, ls.kernel, size, stencil);
     const std::vector<Vec3> u = sample_velocities(solver, points, stencil, ls.sampling);
     const double ramp =
         fresh ? std::min(1.0, static_cast<double>(steps + 1) / steps_per_revolution) : 1.0;

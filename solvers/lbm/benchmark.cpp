@@ -121,6 +121,7 @@ BenchmarkResult run_lines_benchmark(const BenchmarkOptions& options) {
   constexpr int blades = 4, per_blade = 40;
   const ProjectionKernel kernel;
   std::vector<ActuatorPoint> points(blades * per_blade);
+  KernelStencil stencil;
   std::int64_t step = 0;
   double line_seconds = 0.0, cells = 0.0;
   auto line_step = [&] {
@@ -139,7 +140,7 @@ BenchmarkResult run_lines_benchmark(const BenchmarkOptions& options) {
         p.chord = 0.07 * radius;
       }
     }
-    const KernelStencil stencil = build_kernel_stencil(points, kernel, config.size);
+    rebuild_kernel_stencil(points, kernel, config.size, stencil);
     const std::vector<Vec3> u = sample_velocities(*solver, points, stencil);
     // A load from the sample, as a blade element's is: a push down and a drag of the air.
     for (std::size_t q = 0; q < points.size(); ++q)

@@ -138,7 +138,8 @@ void Solver::initialize_uniform(double density, const Vec3& velocity) {
 }
 
 void Solver::set_forces(std::span<const CellForce> forces) {
-  std::vector<std::pair<std::int64_t, CellForce>> sorted;
+  std::vector<std::pair<std::int64_t, CellForce>>& sorted = force_scratch_;
+  sorted.clear();
   sorted.reserve(forces.size());
   for (std::size_t n = 0; n < forces.size(); ++n) {
     const CellForce& f = forces[n];

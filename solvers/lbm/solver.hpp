@@ -193,6 +193,8 @@ class Solver {
   std::vector<Vec3> object_force_;  // index = object id
   const CellForce* find_force(std::int64_t storage_index) const;
   std::vector<std::int64_t> force_index_;  // storage index of forces_[n]
+  // set_forces' sort buffer, kept: an actuator line resets its forces every step.
+  std::vector<std::pair<std::int64_t, CellForce>> force_scratch_;
 };
 
 }  // namespace rotorcouple::lbm
