@@ -1,5 +1,7 @@
 #include "solvers/lbm/actuator_line.hpp"
 
+#include <omp.h>
+
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -247,18 +249,27 @@ KernelStencil build_kernel_stencil(std::span<const ActuatorPoint> points,
 }
 
 void rebuild_kernel_stencil(std::span<const ActuatorPoint> points, const ProjectionKernel& kernel,
-                            const GridSize& size, KernelStencil& s) {
+                            const GridSize& size, KernelStencil& s, int threads) {
   validate_kernel(kernel);
-  s.cells.clear();
-  s.weights.clear();
-  s.offsets.clear();
-  s.offsets.reserve(points.size() + 1);
-  s.offsets.push_back(0);
   for (std::size_t n = 0; n < points.size(); ++n) {
+    require_frame(points[n], n);
+    require_positive(points[n].span_width, where(n) + " span_width", "span width");
+    require_positive(points[n].chord, where(n) + " chord", "chord");
+  }
+  // Each element's support on its own (in parallel: nothing in the loop throws), then joined.
+  const std::size_t count = points.size();
+  s.element_cells.resize(count);
+  s.element_weights.resize(count);
+  std::vector<double> sums(count, 0.0);
+  const auto elements = static_cast<std::int64_t>(count);
+#pragma omp parallel for num_threads(std::max(1, threads)) schedule(dynamic, 4) if (threads > 1)
+  for (std::int64_t q = 0; q < elements; ++q) {
+    const auto n = static_cast<std::size_t>(q);
     const ActuatorPoint& p = points[n];
-    require_frame(p, n);
-    require_positive(p.span_width, where(n) + " span_width", "span width");
-    require_positive(p.chord, where(n) + " chord", "chord");
+    std::vector<CellIndex>& cells = s.element_cells[n];
+    std::vector<double>& weights = s.element_weights[n];
+    cells.clear();
+    weights.clear();
     const Vec3 h = support_half_extent(p, kernel);
     int lo[3], hi[3];
     for (std::size_t a = 0; a < 3; ++a) {
@@ -266,7 +277,6 @@ void rebuild_kernel_stencil(std::span<const ActuatorPoint> points, const Project
       hi[a] = std::min(size[static_cast<int>(a)] - 1,
                        static_cast<int>(std::floor(p.position[a] + h[a])));
     }
-    const std::size_t first = s.cells.size();
     double sum = 0.0;
     const std::optional<Quadric> quadric = gaussian_quadric(p, kernel);
     for (int k = lo[2]; k <= hi[2]; ++k)
@@ -279,12 +289,21 @@ void rebuild_kernel_stencil(std::span<const ActuatorPoint> points, const Project
           const Vec3 d = minus({double(i), double(j), double(k)}, p.position);
           const double w = kernel_shape(p, kernel, d);
           if (w <= 0.0) continue;
-          s.cells.push_back({i, j, k});
-          s.weights.push_back(w);
+          cells.push_back({i, j, k});
+          weights.push_back(w);
           sum += w;
         }
       }
-    if (!(sum > 0.0))
+    sums[n] = sum;
+  }
+  s.cells.clear();
+  s.weights.clear();
+  s.offsets.clear();
+  s.offsets.reserve(count + 1);
+  s.offsets.push_back(0);
+  for (std::size_t n = 0; n < count; ++n) {
+    const ActuatorPoint& p = points[n];
+    if (!(sums[n] > 0.0))
       throw LbmInputError(
           "", where(n) + " position",
           "(" + number_for_message(p.position[0]) + ", " + number_for_message(p.position[1]) +
@@ -297,9 +316,10 @@ void rebuild_kernel_stencil(std::span<const ActuatorPoint> points, const Project
                          number_for_message(p.span_width) +
                          " cells wide; narrower elements need a Gaussian kernel)"
                    : std::string()));
+    s.cells.insert(s.cells.end(), s.element_cells[n].begin(), s.element_cells[n].end());
     // The discrete normalisation: the fluid receives exactly the element's force.
-    for (std::size_t m = first; m < s.weights.size(); ++m)
-      s.weights[m] /= sum;
+    for (double w : s.element_weights[n])
+      s.weights.push_back(w / sums[n]);
     s.offsets.push_back(s.cells.size());
   }
   index_distinct_cells(s);
@@ -331,6 +351,9 @@ namespace {
 std::vector<Vec3> distinct_velocities(const Solver& solver, const KernelStencil& stencil) {
   std::vector<Vec3> v(stencil.distinct_cells.size());
   const auto n = static_cast<std::int64_t>(v.size());
+  // The solver's own thread count (0: the OpenMP default), as its bulk loop uses.
+  const int threads = solver.config().threads > 0 ? solver.config().threads : omp_get_max_threads();
+#pragma omp parallel for num_threads(threads) schedule(static) if (threads > 1)
   for (std::int64_t d = 0; d < n; ++d) {
     const CellIndex& c = stencil.distinct_cells[static_cast<std::size_t>(d)];
     v[static_cast<std::size_t>(d)] =

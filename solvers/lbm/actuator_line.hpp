@@ -80,7 +80,11 @@ struct KernelStencil {
   // projection work per distinct cell: the solver sees each cell once.
   std::vector<CellIndex> distinct_cells;
   std::vector<std::uint32_t> slots;
-  std::vector<std::uint32_t> slot_table;  // scratch of the indexing, kept between rebuilds
+  // Scratch of a rebuild, kept between rebuilds: the indexing's slot table and each element's
+  // support before the join.
+  std::vector<std::uint32_t> slot_table;
+  std::vector<std::vector<CellIndex>> element_cells;
+  std::vector<std::vector<double>> element_weights;
 
   std::size_t points() const { return offsets.empty() ? 0 : offsets.size() - 1; }
   std::span<const CellIndex> cells_of(std::size_t n) const;
@@ -91,9 +95,10 @@ struct KernelStencil {
 // an orthonormal frame (to 1e-6), or an element whose support has no cell inside the box.
 KernelStencil build_kernel_stencil(std::span<const ActuatorPoint> points,
                                    const ProjectionKernel& kernel, const GridSize& size);
-// The same into `stencil`, reusing its storage (a moving line rebuilds it every step).
+// The same into `stencil`, reusing its storage (a moving line rebuilds it every step), the
+// elements' supports computed on `threads` OpenMP threads.
 void rebuild_kernel_stencil(std::span<const ActuatorPoint> points, const ProjectionKernel& kernel,
-                            const GridSize& size, KernelStencil& stencil);
+                            const GridSize& size, KernelStencil& stencil, int threads = 1);
 
 // The elements' forces summed on the stencil's distinct cells (one entry per cell, in
 // distinct_cells order), ready for Solver::set_forces. Σ over the result = Σ of the elements'

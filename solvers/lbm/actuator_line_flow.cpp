@@ -2,6 +2,8 @@
 // Each step: blade elements placed at their azimuth, air sampled there, loads from the airfoil
 // tables, forces projected (actuator_line.hpp), one lattice step; the loads and the inflow are
 // phase-averaged on the exchange grid revolution by revolution.
+#include <omp.h>
+
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <chrono>
@@ -252,6 +254,8 @@ DiskFlowRun ActuatorDiskFlow::run_lines(
 
   std::vector<ActuatorPoint> points;
   KernelStencil stencil;  // rebuilt every step in the same storage
+  const int line_threads =
+      solver.config().threads > 0 ? solver.config().threads : omp_get_max_threads();
   std::vector<CellForce> forces;
   std::vector<ElementPlace> places;
   auto place = [&](double time_s) {
@@ -299,7 +303,7 @@ DiskFlowRun ActuatorDiskFlow::run_lines(
   while (steps < max_steps) {
     const double time_s = static_cast<double>(lattice_->time_step()) * dt;
     place(time_s);
-    rebuild_kernel_stencil(points, ls.kernel, size, stencil);
+    rebuild_kernel_stencil(points, ls.kernel, size, stencil, line_threads);
     const std::vector<Vec3> u = sample_velocities(solver, points, stencil, ls.sampling);
     const double ramp =
         fresh ? std::min(1.0, static_cast<double>(steps + 1) / steps_per_revolution) : 1.0;

@@ -140,7 +140,7 @@ BenchmarkResult run_lines_benchmark(const BenchmarkOptions& options) {
         p.chord = 0.07 * radius;
       }
     }
-    rebuild_kernel_stencil(points, kernel, config.size, stencil);
+    rebuild_kernel_stencil(points, kernel, config.size, stencil, config.threads);
     const std::vector<Vec3> u = sample_velocities(*solver, points, stencil);
     // A load from the sample, as a blade element's is: a push down and a drag of the air.
     for (std::size_t q = 0; q < points.size(); ++q)
