@@ -185,6 +185,9 @@ CaseSummary summarize(const Case& c) {
   s.inflow = std::string(to_string(c.comprehensive.inflow));
   s.trim = describe_trim(c);
   s.cfd = std::string(to_string(c.cfd.solver));
+  if (c.cfd.solver == CfdSolver::lbm && c.cfd.lbm)
+    s.cfd_rotor_model =
+        c.cfd.lbm->rotor_model == LbmRotorModel::actuator_line ? "actuator-line" : "disk";
   s.coupling = describe_coupling(c);
   s.output_dir = c.output.dir.string();
   return s;
@@ -244,6 +247,7 @@ void to_json(nlohmann::json& json, const CaseSummary& s) {
   json["inflow"] = s.inflow;
   json["trim"] = s.trim;
   json["cfd"] = s.cfd;
+  if (!s.cfd_rotor_model.empty()) json["cfd_rotor_model"] = s.cfd_rotor_model;
   json["coupling"] = s.coupling;
   json["output_dir"] = s.output_dir;
 }
@@ -304,7 +308,9 @@ std::string summary_text(const CaseSummary& s) {
   }
   out << "inflow: " << s.inflow << "\n";
   out << "trim: " << s.trim << "\n";
-  out << "cfd: " << s.cfd << "; coupling: " << s.coupling << "\n";
+  out << "cfd: " << s.cfd
+      << (s.cfd_rotor_model == "actuator-line" ? " (one actuator line per blade)" : "")
+      << "; coupling: " << s.coupling << "\n";
   out << "output: " << s.output_dir << "\n";
   return out.str();
 }

@@ -61,9 +61,11 @@ struct CaseSummary {
   Atmosphere atmosphere;
   FlightCondition flight;
   std::vector<RotorSummary> rotors;
-  std::string inflow;    // model name
-  std::string trim;      // "newton: CT(main) = 0.00459 by collective(main)" or "none"
-  std::string cfd;       // solver name
+  std::string inflow;  // model name
+  std::string trim;    // "newton: CT(main) = 0.00459 by collective(main)" or "none"
+  std::string cfd;     // solver name
+  // How the LBM represents the rotors: "disk", "actuator-line"; empty for other solvers.
+  std::string cfd_rotor_model;
   std::string coupling;  // "delta-airloads, max 20 cycles, acceleration iqn-ils"
   std::string output_dir;
 };

@@ -157,3 +157,19 @@ TEST(CaseSummary, JsonAndTextForms) {
   EXPECT_NE(summary_text(summarize(no_trim)).find("disk loading: no thrust or CT target"),
             std::string::npos);
 }
+
+TEST(CaseSummary, TheLbmRotorModelIsNamed) {
+  nlohmann::json disk, lines;
+  to_json(disk, summarize(load_case(source_dir / "examples/caradonna-tung/coupled.json")));
+  EXPECT_EQ(disk["cfd"], "lbm");
+  EXPECT_EQ(disk["cfd_rotor_model"], "disk");
+  const Case l = load_case(source_dir / "examples/actuator-line/caradonna-tung-8deg.json");
+  to_json(lines, summarize(l));
+  EXPECT_EQ(lines["cfd_rotor_model"], "actuator-line");
+  EXPECT_NE(summary_text(summarize(l)).find("cfd: lbm (one actuator line per blade)"),
+            std::string::npos);
+  // Other solvers have no rotor model.
+  nlohmann::json none;
+  to_json(none, summarize(load_case(source_dir / "examples/actuator-disk/hover-uniform-fv.json")));
+  EXPECT_FALSE(none.contains("cfd_rotor_model"));
+}
