@@ -100,8 +100,8 @@ TEST(ActuatorLineFlow, HoverLinesRepeatBladeToBladeAndCarryLessThanBemt) {
 
   // Thrust against blade-element momentum theory with the same blade elements: the lines add
   // what BEMT lacks (their own trailed tip and root vortices, resolved here at 8 cells/R with
-  // the filtered lifting-line correction) and so carry less thrust, by 5-15 % for this rotor
-  // (Prandtl's tip and root factors at N_b = 4 take about 8 % off BEMT's CT).
+  // the filtered lifting-line correction) and so carry less thrust: measured CT 0.00604 against
+  // BEMT's 0.00626 (-3.5 %). The bounds: below BEMT, and by less than a fifth.
   const double bemt = test::bemt_thrust_coefficient(h.state, sea_level().atmosphere);
   EXPECT_LT(r.CT, bemt);
   EXPECT_GT(r.CT, 0.8 * bemt);

@@ -32,7 +32,7 @@ TEST(FilteredLiftingLine, EllipticLoadingGivesPrandtlsUniformDownwash) {
   // mean circulation, a core a quarter of the element width (at the nearest boundary the
   // Gaussian has fallen to e^-4 and the two neighbours' errors cancel): within 0.5 % of the
   // exact value inboard of |s| = 0.9, where the discrete sheet's end effects stay below that
-  // (measured 0.1 %).
+  // (measured 0.04 %).
   const std::size_t n = 800;
   const Wing w = uniform_wing(n);
   const double gamma0 = 3.0;
