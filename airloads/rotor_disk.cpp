@@ -127,4 +127,11 @@ void validate(const RotorDiskResult& result, const DiskGrid& request_grid,
   }
 }
 
+void set_derived_means(RotorDiskResult& result, const RotorDiskState& state, double density_kg_m3) {
+  const double tip = state.tip_speed_m_s();
+  result.CT = result.thrust_N / (density_kg_m3 * state.geometry.disk_area_m2() * tip * tip);
+  result.inflow_ratio_mean =
+      disk_integral(state.grid, result.inflow.inflow_ratio) / annulus_area(state.grid);
+}
+
 }  // namespace rotorcouple::airloads

@@ -130,5 +130,8 @@ void validate(const RotorDiskState& state, std::string_view source);
 // The same for a result against the grid of its request: a different grid is an error, never a
 // silent resample.
 void validate(const RotorDiskResult& result, const DiskGrid& request_grid, std::string_view source);
+// Sets result.CT from result.thrust_N and result.inflow_ratio_mean (the annulus area mean) from
+// result.inflow, for the rotor of `state` in air of density_kg_m3.
+void set_derived_means(RotorDiskResult& result, const RotorDiskState& state, double density_kg_m3);
 
 }  // namespace rotorcouple::airloads

@@ -144,30 +144,30 @@ py::tuple run_command(const std::vector<std::string>& args, py::object progress)
   return py::make_tuple(status, out.str(), sink.text());
 }
 
+// A map file as the dict rotorcouple.maps reads: kind, rotor, grid and the named fields.
+py::dict map_dict(const char* kind, const std::string& rotor,
+                  const rotorcouple::airloads::DiskGrid& grid, py::dict fields) {
+  py::dict d;
+  d["kind"] = kind;
+  d["rotor"] = rotor;
+  d["r_R"] = Eigen::ArrayXd(grid.r_R());
+  d["n_psi"] = grid.n_psi();
+  d["fields"] = std::move(fields);
+  return d;
+}
+
 py::dict airload_map_dict(const rotorcouple::airloads::AirloadMapFile& f) {
   py::dict fields;
   fields["M2cn"] = Eigen::ArrayXXd(f.map.M2cn);
   fields["M2cc"] = Eigen::ArrayXXd(f.map.M2cc);
   fields["M2cm"] = Eigen::ArrayXXd(f.map.M2cm);
-  py::dict d;
-  d["kind"] = "airload_map";
-  d["rotor"] = f.rotor;
-  d["r_R"] = Eigen::ArrayXd(f.map.grid.r_R());
-  d["n_psi"] = f.map.grid.n_psi();
-  d["fields"] = fields;
-  return d;
+  return map_dict("airload_map", f.rotor, f.map.grid, std::move(fields));
 }
 
 py::dict inflow_map_dict(const rotorcouple::airloads::InflowMapFile& f) {
   py::dict fields;
   fields["inflow_ratio"] = Eigen::ArrayXXd(f.map.inflow_ratio);
-  py::dict d;
-  d["kind"] = "inflow_map";
-  d["rotor"] = f.rotor;
-  d["r_R"] = Eigen::ArrayXd(f.map.grid.r_R());
-  d["n_psi"] = f.map.grid.n_psi();
-  d["fields"] = fields;
-  return d;
+  return map_dict("inflow_map", f.rotor, f.map.grid, std::move(fields));
 }
 
 bool is_json(const std::filesystem::path& path) {

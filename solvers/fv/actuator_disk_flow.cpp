@@ -500,10 +500,7 @@ DiskFlowRun ActuatorDiskFlow::run(const std::vector<airloads::RotorDiskState>& r
     out.inflow = r.inflow;
     out.thrust_N = t.thrust_N;
     out.torque_Nm = t.torque_Nm;
-    const double tip = st.tip_speed_m_s();
-    out.CT = out.thrust_N / (atm.density_kg_m3 * st.geometry.disk_area_m2() * tip * tip);
-    out.inflow_ratio_mean =
-        airloads::disk_integral(st.grid, out.inflow.inflow_ratio) / airloads::annulus_area(st.grid);
+    airloads::set_derived_means(out, st, atm.density_kg_m3);
     result.rotors.push_back(std::move(out));
     last_loads_[n] = r.applied;
   }

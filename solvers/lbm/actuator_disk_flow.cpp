@@ -735,23 +735,13 @@ DiskFlowRun ActuatorDiskFlow::run(const std::vector<airloads::RotorDiskState>& r
                                   const std::function<void(const DiskFlowProgress&)>& progress) {
   using clock = std::chrono::steady_clock;
   const auto start = clock::now();
-  if (rotors.size() != geometry_.size()) {
-    throw LbmInputError("", "rotors", std::to_string(rotors.size()) + " rotor states",
-                        std::to_string(geometry_.size()) + " (as at construction)");
-  }
+  check_rotor_states(rotors, "ActuatorDiskFlow::run");
   const airloads::AtmosphereState& atm = conditions_.atmosphere;
   const double dx = units_.dx_m();
   std::vector<RotorRun> rr(rotors.size());
   for (std::size_t n = 0; n < rotors.size(); ++n) {
     const airloads::RotorDiskState& st = rotors[n];
     const std::string where = "rotors[" + std::to_string(n) + "]";
-    airloads::validate(st, "ActuatorDiskFlow::run " + where);
-    if (!same_geometry(st.geometry, geometry_[n])) {
-      throw LbmInputError("", where + ".geometry", st.geometry.name,
-                          "the radius, hub position, shaft tilts and rotation the flow was built "
-                          "with (rotor '" +
-                              geometry_[n].name + "')");
-    }
     RotorCells& rc = rotor_cells_[n];
     if (!rc.grid.approx_equal(st.grid) || rc.cells.empty()) {
       // Spread over the loaded annulus of the exchange grid.

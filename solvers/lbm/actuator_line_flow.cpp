@@ -220,7 +220,7 @@ DiskFlowRun ActuatorDiskFlow::run_lines(
     }
     r.wakes.assign(static_cast<std::size_t>(st.geometry.blades),
                    BladeWake{std::vector<double>(n_r, 0.0), std::vector<double>(n_r, 0.0),
-                             std::vector<Eigen::Vector3d>(n_r, st.hub_frame().thrust_axis())});
+                             std::vector<Eigen::Vector3d>(n_r, r.frame.thrust_axis())});
     largest_omega = std::max(largest_omega, st.omega_rad_s);
     const double tip = st.tip_speed_m_s();
     thrust_scale_N =
@@ -344,10 +344,11 @@ DiskFlowRun ActuatorDiskFlow::run_lines(
             -ramp * units_.cell_force_to_lattice(on_blade_N(a));
       const double lambda = -air.dot(e_z) / r.state->tip_speed_m_s();
       r.bins.add(i, psi, e.airloads.mach_scaled, lambda);
-      r.thrust_sum_N += on_blade_N.dot(e_z);
+      const double thrust_N = on_blade_N.dot(e_z);
+      r.thrust_sum_N += thrust_N;
       r.torque_sum_Nm += r.state->grid.r_R(i) * r.state->geometry.radius_m * r.span_width_m[i] *
                          e.airloads.forces.in_plane_N_per_m;
-      r.latest_thrust_N += on_blade_N.dot(e_z);
+      r.latest_thrust_N += thrust_N;
     }
     for (LineRotor& r : lr)
       ++r.samples;
@@ -413,8 +414,6 @@ DiskFlowRun ActuatorDiskFlow::run_lines(
   for (const LineRotor& r : lr) {
     const airloads::RotorDiskState& st = *r.state;
     airloads::RotorDiskResult out;
-    out.airloads = airloads::AirloadMap::zeros(st.grid);
-    out.inflow = airloads::InflowMap::zeros(st.grid);
     const std::size_t have = r.revolutions.size();
     const std::size_t use =
         std::min<std::size_t>(have, static_cast<std::size_t>(ls.average_revolutions));
@@ -427,10 +426,7 @@ DiskFlowRun ActuatorDiskFlow::run_lines(
     out.inflow = mean.inflow;
     out.thrust_N = mean.thrust_N;
     out.torque_Nm = mean.torque_Nm;
-    const double tip = st.tip_speed_m_s();
-    out.CT = out.thrust_N / (atm.density_kg_m3 * st.geometry.disk_area_m2() * tip * tip);
-    out.inflow_ratio_mean =
-        airloads::disk_integral(st.grid, out.inflow.inflow_ratio) / airloads::annulus_area(st.grid);
+    airloads::set_derived_means(out, st, atm.density_kg_m3);
     result.rotors.push_back(std::move(out));
   }
   result.steps = steps;

@@ -105,18 +105,31 @@ BenchmarkResult run_refined_benchmark(const BenchmarkOptions& options) {
   return r;
 }
 
-// The periodic cube with four turning actuator lines (BenchmarkOptions::lines).
-BenchmarkResult run_lines_benchmark(const BenchmarkOptions& options) {
+// The periodic n^3 cube of every uniform benchmark.
+SolverConfig cube_config(const BenchmarkOptions& options) {
   const int n = options.cells_per_side;
   SolverConfig config;
   config.size = {n, n, n};
   config.precision = options.precision;
-  config.relaxation_time = 0.52;
+  config.relaxation_time = 0.52;  // low viscosity, as in a rotor wake
   config.smagorinsky_constant = options.smagorinsky_constant;
   config.threads = options.threads > 0 ? options.threads : omp_get_max_threads();
   config.divergence_check_interval = 0;
+  return config;
+}
+
+std::unique_ptr<Solver> taylor_green_cube(const SolverConfig& config) {
+  const int n = config.size.nx;
   auto solver = Solver::create(config);
   solver->initialize([&](const CellIndex& c) { return taylor_green_state(n, c[0], c[1], c[2]); });
+  return solver;
+}
+
+// The periodic cube with four turning actuator lines (BenchmarkOptions::lines).
+BenchmarkResult run_lines_benchmark(const BenchmarkOptions& options) {
+  const int n = options.cells_per_side;
+  const SolverConfig config = cube_config(options);
+  const auto solver = taylor_green_cube(config);
   const double radius = n / 4.0, omega = 0.5 / radius;  // tip: half a cell per step
   constexpr int blades = 4, per_blade = 40;
   const ProjectionKernel kernel;
@@ -178,15 +191,8 @@ BenchmarkResult run_kernel_benchmark(const BenchmarkOptions& options) {
   if (options.refined) return run_refined_benchmark(options);
   if (options.lines) return run_lines_benchmark(options);
   const int n = options.cells_per_side;
-  SolverConfig config;
-  config.size = {n, n, n};
-  config.precision = options.precision;
-  config.relaxation_time = 0.52;  // low viscosity, as in a rotor wake
-  config.smagorinsky_constant = options.smagorinsky_constant;
-  config.threads = options.threads > 0 ? options.threads : omp_get_max_threads();
-  config.divergence_check_interval = 0;
-  auto solver = Solver::create(config);
-  solver->initialize([&](const CellIndex& c) { return taylor_green_state(n, c[0], c[1], c[2]); });
+  const SolverConfig config = cube_config(options);
+  const auto solver = taylor_green_cube(config);
   std::vector<CellForce> forces;
   if (options.forced_disk) {
     const double r = n / 4.0;
