@@ -13,6 +13,7 @@
 #include "solvers/comprehensive/hinged_blade_dynamics.hpp"
 #include "solvers/comprehensive/inflow_model.hpp"
 #include "solvers/comprehensive/rational_atan2.hpp"
+#include "solvers/comprehensive/rotor_march.hpp"
 
 namespace rotorcouple::comprehensive {
 namespace {
@@ -170,6 +171,28 @@ void relative_wind(std::size_t n, const SectionMotion* motion, const double* __r
   }
 }
 
+// Pass 1 of lifting_line_loads in a time-domain march (RotorMarch): the same with the air given
+// at every element (hub-relative, the blade's rotating azimuth frame, m/s) instead of the free
+// stream plus lambda_i Omega R: w = air_e - (Omega k x p + dp/dt).
+void relative_wind_given_air(std::size_t n, const SectionMotion* motion,
+                             const Eigen::Vector3d* __restrict air, const double* __restrict twist,
+                             double omega, double control, double* __restrict ut,
+                             double* __restrict up, double* __restrict pitch,
+                             double* __restrict speed2) {
+  for (std::size_t e = 0; e < n; ++e) {
+    const SectionMotion& m = motion[e];
+    const double wx = air[e].x() + omega * m.position_m.y() - m.velocity_m_s.x();
+    const double wy = air[e].y() - omega * m.position_m.x() - m.velocity_m_s.y();
+    const double wz = air[e].z() - m.velocity_m_s.z();
+    const double t = -(wx * m.forward.x() + wy * m.forward.y() + wz * m.forward.z());
+    const double p = -(wx * m.normal.x() + wy * m.normal.y() + wz * m.normal.z());
+    ut[e] = t;
+    up[e] = p;
+    speed2[e] = t * t + p * p;
+    pitch[e] = control + twist[e] + m.pitch_rad;
+  }
+}
+
 // Pass 2: phi = atan2(U_P, U_T) (rational_atan2.hpp: std::atan2 to 2 ulp, inline, so the loop
 // vectorises), cos and sin phi, Mach, alpha = theta - phi in [-pi, pi) (pitch in, alpha out) and
 // the force scale q c = rho U^2 c/2 (U^2 in, q c out). In still air (U = 0) phi = 0, cos phi = 1.
@@ -222,9 +245,29 @@ struct RotorModel::Impl {
 
 namespace {
 
+}  // namespace
+
+namespace detail {
+// What RotorMarch needs of a PeriodicSolver (the solver's class stays in this file's anonymous
+// namespace; the march holds it through this interface).
+class MarchEngine {
+ public:
+  virtual ~MarchEngine() = default;
+  virtual void begin_march() = 0;
+  virtual void set_given_air(const Eigen::Vector3d* air, std::span<const double> azimuths) = 0;
+  virtual std::span<const double> march_state() const = 0;
+  virtual void set_controls(const Controls& controls) = 0;
+  virtual void march_motion(int b, MarchBlade& out) = 0;
+  virtual void march_blade(int b, double psi_b, MarchBlade& out) = 0;
+  virtual void march_step(double psi, double h) = 0;
+};
+}  // namespace detail
+
+namespace {
+
 // One periodic-response computation: the per-call constants and work arrays. Nothing in the
-// revolution loop allocates.
-class PeriodicSolver {
+// revolution loop allocates. Also the engine of a time-domain march (RotorMarch).
+class PeriodicSolver final : public detail::MarchEngine {
  public:
   PeriodicSolver(const RotorModelInput& input, const ComprehensiveSettings& settings,
                  const BladeDynamics& dynamics, const AirfoilLookups& airfoils,
@@ -391,6 +434,70 @@ class PeriodicSolver {
       out.periodic_state.acceleration_history =
           std::make_shared<const AndersonAcceleration::History>(anderson->release_history());
     return out;
+  }
+
+  // ---- time-domain march with the air given at the elements (RotorMarch) --------------------
+  // The starting state is options_.initial_state (initialise()); the settings must not ask for
+  // the blade-symmetric march (every blade sees its own air).
+  void begin_march() override { initialise(); }
+  // Hub-relative air at every element of every blade (blade frame at the blade azimuths given,
+  // m/s, blade-major); kept by pointer: the caller owns it. Held fixed in the non-rotating hub
+  // frame while the blades move on (the RK4 stages), so a uniform free stream stays exact.
+  void set_given_air(const Eigen::Vector3d* air, std::span<const double> azimuths) override {
+    given_air_ = air;
+    given_azimuths_.assign(azimuths.begin(), azimuths.end());
+    rotated_air_.resize(n_elements_);
+  }
+  std::span<const double> march_state() const override { return y_; }
+  void set_controls(const Controls& controls) override { controls_ = controls; }
+
+  // Motion of blade b (no loads) into out.
+  void march_motion(int b, MarchBlade& out) override {
+    std::span<const double> q(y_.data(), n_q_);
+    std::span<const double> dq(y_.data() + n_q_, n_q_);
+    dynamics_.section_motion(b, q, dq, omega_, elements_.stations, motion_);
+    out.angles = dynamics_.blade_angles(b, q, dq);
+    out.elements.resize(n_elements_);
+    for (std::size_t e = 0; e < n_elements_; ++e) {
+      MarchElement& m = out.elements[e];
+      m.motion = motion_[e];
+      m.r_R = elements_.stations[e].r_R;
+      m.width_m = elements_.stations[e].width_m;
+      m.chord_m = elements_.stations[e].chord_m;
+    }
+  }
+  // Motion and loads of blade b at its azimuth psi_b in the given air, into out.
+  void march_blade(int b, double psi_b, MarchBlade& out) override {
+    march_motion(b, out);
+    std::span<const double> q(y_.data(), n_q_);
+    std::span<const double> dq(y_.data() + n_q_, n_q_);
+    blade_loads(b, psi_b, q, dq, nullptr, std::span<double>(forcing_.data(), n_elements_), false);
+    for (std::size_t e = 0; e < n_elements_; ++e) {
+      MarchElement& m = out.elements[e];
+      m.load = loads_[e];
+      m.lift_N_per_m = flow_scale_[e] * flow_cl_[e];
+      m.speed_m_s = flow_speed_[e];
+      m.inflow_angle_rad = flow_phi_[e];
+    }
+  }
+  // One classical RK4 step of the blade dynamics over the azimuth step h from blade 1 azimuth
+  // psi, the given air held.
+  void march_step(double psi, double h) override {
+    const std::span<double> scratch(forcing_.data(),
+                                    static_cast<std::size_t>(blades_) * n_elements_);
+    const std::size_t dim = y_.size();
+    derivative(psi, y_, k1_, scratch, false);
+    for (std::size_t i = 0; i < dim; ++i)
+      stage_[i] = y_[i] + 0.5 * h * k1_[i];
+    derivative(psi + 0.5 * h, stage_, k2_, scratch, false);
+    for (std::size_t i = 0; i < dim; ++i)
+      stage_[i] = y_[i] + 0.5 * h * k2_[i];
+    derivative(psi + 0.5 * h, stage_, k3_, scratch, false);
+    for (std::size_t i = 0; i < dim; ++i)
+      stage_[i] = y_[i] + h * k3_[i];
+    derivative(psi + h, stage_, k4_, scratch, false);
+    for (std::size_t i = 0; i < dim; ++i)
+      y_[i] += h / 6.0 * (k1_[i] + 2.0 * k2_[i] + 2.0 * k3_[i] + k4_[i]);
   }
 
  private:
@@ -560,12 +667,20 @@ class PeriodicSolver {
   // inflow_angles: pure arithmetic with selects, square roots, divisions and the inline atan2,
   // which GCC vectorises across the elements, -fopt-info-vec), the table look-ups (data-dependent
   // gathers, scalar) and the load vectors (scalar: stores into the SectionLoad array).
+  // given_air: the air at each element instead (RotorMarch; lambda_i then unused).
   void lifting_line_loads(double air_x, double air_y, double control,
-                          std::span<const double> lambda_i) {
+                          std::span<const double> lambda_i,
+                          const Eigen::Vector3d* given_air = nullptr) {
     const std::size_t n = n_elements_;
-    const ElementWind wind{air_x, air_y, air_z_, omega_, tip_speed_, control};
-    relative_wind(n, motion_.data(), lambda_i.data(), twist_.data(), wind, flow_ut_.data(),
-                  flow_up_.data(), flow_alpha_.data(), flow_scale_.data());
+    if (given_air != nullptr) {
+      relative_wind_given_air(n, motion_.data(), given_air, twist_.data(), omega_, control,
+                              flow_ut_.data(), flow_up_.data(), flow_alpha_.data(),
+                              flow_scale_.data());
+    } else {
+      const ElementWind wind{air_x, air_y, air_z_, omega_, tip_speed_, control};
+      relative_wind(n, motion_.data(), lambda_i.data(), twist_.data(), wind, flow_ut_.data(),
+                    flow_up_.data(), flow_alpha_.data(), flow_scale_.data());
+    }
     // Eigen's packet square root (std::sqrt's errno path would keep the loop scalar).
     const auto count = static_cast<Eigen::Index>(n);
     Eigen::Map<Eigen::ArrayXd>(flow_speed_.data(), count) =
@@ -619,7 +734,23 @@ class PeriodicSolver {
     dynamics_.section_motion(blade, q, dq, omega_, stations, motion_);
     const std::span<double> lambda_i(
         lambda_i_.data() + static_cast<std::size_t>(blade) * n_elements_, n_elements_);
-    if (!same_inflow) inflow_->induced_inflow_on_stations(psi_b, lambda_i);
+    const Eigen::Vector3d* given_air = nullptr;
+    if (given_air_ != nullptr) {
+      // The air given at the blade's azimuth then, seen from the blade at psi_b now.
+      const Eigen::Vector3d* air = given_air_ + static_cast<std::size_t>(blade) * n_elements_;
+      const double turn = psi_b - given_azimuths_[static_cast<std::size_t>(blade)];
+      const double c = std::cos(turn), s = std::sin(turn);
+      for (std::size_t e = 0; e < n_elements_; ++e)
+        rotated_air_[e] = Eigen::Vector3d(c * air[e].x() + s * air[e].y(),
+                                          -s * air[e].x() + c * air[e].y(), air[e].z());
+      given_air = rotated_air_.data();
+      // The induced inflow ratio of the given air, for the records: its shaft-normal part
+      // beyond the free stream's.
+      for (std::size_t e = 0; e < n_elements_; ++e)
+        lambda_i[e] = (air_z_ - given_air[e].z()) / tip_speed_;
+    } else if (!same_inflow) {
+      inflow_->induced_inflow_on_stations(psi_b, lambda_i);
+    }
     const double cos_psi = std::cos(psi_b);
     const double sin_psi = std::sin(psi_b);
     std::size_t k0 = 0, k1 = 0;
@@ -639,7 +770,7 @@ class PeriodicSolver {
     // Air velocity relative to the hub in the blade's rotating azimuth frame (section()).
     const double air_radial = air_x_ * cos_psi + air_y_ * sin_psi;
     const double air_tangential = -air_x_ * sin_psi + air_y_ * cos_psi;
-    if (!has_delta) lifting_line_loads(air_radial, air_tangential, control, lambda_i);
+    if (!has_delta) lifting_line_loads(air_radial, air_tangential, control, lambda_i, given_air);
     for (std::size_t e = 0; e < n_elements_; ++e) {
       const BladeStation& station = elements_.stations[e];
       if (has_delta) {
@@ -1038,6 +1169,9 @@ class PeriodicSolver {
   double rotation_sign_;
   bool symmetric_ = false;
   int computed_blades_ = 1;
+  const Eigen::Vector3d* given_air_ = nullptr;  // RotorMarch: the air at the elements
+  std::vector<double> given_azimuths_;          // ... given at these blade azimuths
+  std::vector<Eigen::Vector3d> rotated_air_;    // ... seen from one blade now
   std::vector<double> forcing_store_;  // blade 1's forcing at each step (symmetric march)
   std::unique_ptr<InflowModel> inflow_;
   ElementDeltaTable delta_;
@@ -1120,6 +1254,157 @@ const BladeDynamics& RotorModel::dynamics() const {
 }
 const BladeStations& RotorModel::elements() const {
   return impl_->elements;
+}
+
+// ---- RotorMarch ---------------------------------------------------------------------------
+
+struct RotorMarch::Impl {
+  const RotorModel::Impl* model = nullptr;
+  ComprehensiveSettings settings;  // the model's, without the blade-symmetric march
+  Controls controls;
+  FlightCondition flight;
+  RotorState start;
+  SolveOptions options;
+  std::unique_ptr<detail::MarchEngine> solver;
+  double start_azimuth_rad = 0.0;
+  double time_s = 0.0;
+  std::vector<Eigen::Vector3d> air;
+  bool evaluated = false;
+  std::vector<MarchBlade> blades;
+  double thrust_N = 0.0, torque_Nm = 0.0;
+
+  double azimuth(double t) const { return start_azimuth_rad + model->input.omega_rad_s * t; }
+  double blade_azimuth(int b, double t) const {
+    return azimuth(t) + two_pi * b / model->input.geometry.blades;
+  }
+  void update_motion() {
+    for (int b = 0; b < static_cast<int>(blades.size()); ++b) {
+      MarchBlade& blade = blades[static_cast<std::size_t>(b)];
+      solver->march_motion(b, blade);
+      blade.azimuth_rad = blade_azimuth(b, time_s);
+      for (MarchElement& e : blade.elements)
+        e.load = SectionLoad{};
+    }
+  }
+};
+
+RotorMarch::RotorMarch(const RotorModel& model, const Controls& controls,
+                       const FlightCondition& flight, const RotorState& start,
+                       double start_azimuth_rad)
+    : impl_(std::make_unique<Impl>()) {
+  validate(controls);
+  validate(flight);
+  if (!std::isfinite(start_azimuth_rad))
+    throw ComprehensiveInputError("", "start_azimuth_rad", significant_text(start_azimuth_rad, 6),
+                                  "a finite azimuth");
+  Impl& m = *impl_;
+  m.model = model.impl_.get();
+  m.settings = m.model->settings;
+  m.settings.blade_symmetry = false;  // every blade sees its own air
+  m.controls = controls;
+  m.flight = flight;
+  m.start = start;
+  m.options.initial_state = &m.start;
+  m.start_azimuth_rad = start_azimuth_rad;
+  m.solver = std::make_unique<PeriodicSolver>(
+      m.model->input, m.settings, *m.model->dynamics, m.model->airfoils, m.model->elements,
+      m.model->element_r_R, m.model->element_dr_R, m.model->rotation_sign, m.controls, m.flight,
+      m.options);
+  m.solver->begin_march();  // checks the state's sizes
+  m.blades.resize(static_cast<std::size_t>(m.model->input.geometry.blades));
+  m.air.assign(m.blades.size() * m.model->elements.size(), Eigen::Vector3d::Zero());
+  m.update_motion();
+}
+
+RotorMarch::~RotorMarch() = default;
+RotorMarch::RotorMarch(RotorMarch&&) noexcept = default;
+RotorMarch& RotorMarch::operator=(RotorMarch&&) noexcept = default;
+
+int RotorMarch::blade_count() const {
+  return impl_->model->input.geometry.blades;
+}
+std::size_t RotorMarch::elements_per_blade() const {
+  return impl_->model->elements.size();
+}
+double RotorMarch::time_s() const {
+  return impl_->time_s;
+}
+double RotorMarch::azimuth_rad() const {
+  return impl_->azimuth(impl_->time_s);
+}
+const Controls& RotorMarch::controls() const {
+  return impl_->controls;
+}
+void RotorMarch::set_controls(const Controls& controls) {
+  validate(controls);
+  impl_->controls = controls;
+  impl_->solver->set_controls(controls);
+  impl_->evaluated = false;
+}
+const std::vector<MarchBlade>& RotorMarch::blades() const {
+  return impl_->blades;
+}
+double RotorMarch::thrust_N() const {
+  return impl_->thrust_N;
+}
+double RotorMarch::torque_Nm() const {
+  return impl_->torque_Nm;
+}
+
+void RotorMarch::evaluate(std::span<const Eigen::Vector3d> air_m_s) {
+  Impl& m = *impl_;
+  if (air_m_s.size() != m.air.size())
+    throw ComprehensiveInputError("", "air_m_s", std::to_string(air_m_s.size()) + " velocities",
+                                  std::to_string(m.air.size()) + " (blades x elements)");
+  for (std::size_t i = 0; i < air_m_s.size(); ++i) {
+    if (!air_m_s[i].allFinite())
+      throw ComprehensiveInputError("", "air_m_s/" + std::to_string(i), "a non-finite velocity",
+                                    "finite velocities (m/s)");
+    m.air[i] = air_m_s[i];
+  }
+  std::vector<double> azimuths;
+  for (int b = 0; b < blade_count(); ++b)
+    azimuths.push_back(m.blade_azimuth(b, m.time_s));
+  m.solver->set_given_air(m.air.data(), azimuths);
+  m.thrust_N = m.torque_Nm = 0.0;
+  for (int b = 0; b < blade_count(); ++b) {
+    MarchBlade& blade = m.blades[static_cast<std::size_t>(b)];
+    m.solver->march_blade(b, m.blade_azimuth(b, m.time_s), blade);
+    blade.azimuth_rad = m.blade_azimuth(b, m.time_s);
+    for (const MarchElement& e : blade.elements) {
+      // Thrust along k; the air's moment about the shaft resists the rotation (-k): torque.
+      m.thrust_N += e.width_m * e.load.force_N_per_m.z();
+      m.torque_Nm -= e.width_m * (e.motion.position_m.cross(e.load.force_N_per_m).z() +
+                                  e.load.moment_Nm_per_m.z());
+    }
+  }
+  m.evaluated = true;
+}
+
+void RotorMarch::advance(double dt_s) {
+  Impl& m = *impl_;
+  if (!m.evaluated)
+    throw std::logic_error("RotorMarch::advance: no evaluate() at the current time");
+  if (!(dt_s > 0.0) || !std::isfinite(dt_s))
+    throw ComprehensiveInputError("", "dt_s", significant_text(dt_s, 6), "a time step > 0 s");
+  const double omega = m.model->input.omega_rad_s;
+  m.solver->march_step(m.azimuth(m.time_s), omega * dt_s);
+  m.time_s += dt_s;
+  const std::span<const double> y = m.solver->march_state();
+  if (!std::all_of(y.begin(), y.end(), [](double v) { return std::isfinite(v); }))
+    throw ComprehensiveSolveError("the blade motion of the time-domain march is not finite at t = " +
+                                  significant_text(m.time_s, 6) + " s");
+  m.evaluated = false;
+  m.update_motion();
+}
+
+RotorState RotorMarch::state() const {
+  const std::span<const double> y = impl_->solver->march_state();
+  RotorState s;
+  const std::size_t n = y.size() / 2;
+  s.coordinates.assign(y.begin(), y.begin() + static_cast<std::ptrdiff_t>(n));
+  s.coordinate_rates.assign(y.begin() + static_cast<std::ptrdiff_t>(n), y.end());
+  return s;
 }
 
 }  // namespace rotorcouple::comprehensive

@@ -90,6 +90,7 @@ class RotorModel {
   const BladeStations& elements() const;
 
  private:
+  friend class RotorMarch;  // marches the same blades and loads in time (rotor_march.hpp)
   struct Impl;
   std::unique_ptr<Impl> impl_;
 };
