@@ -17,6 +17,7 @@
 #include <limits>
 #include <memory>
 #include <optional>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -198,6 +199,17 @@ struct DiskFlowSettings {
   DiskFlowRefinement refinement;  // no bodies with levels > 0 (not supported yet)
 };
 
+// One blade element of an actuator line whose motion and loads come from outside the flow (the
+// comprehensive model in a tight coupling: coupler/tight_coupling.hpp), case frame.
+struct LineElement {
+  Eigen::Vector3d position_m = Eigen::Vector3d::Zero();  // the force point (quarter chord)
+  Eigen::Vector3d chord_axis = Eigen::Vector3d::UnitX();      // unit, leading to trailing edge
+  Eigen::Vector3d thickness_axis = Eigen::Vector3d::UnitZ();  // unit, span x chord
+  Eigen::Vector3d span_axis = Eigen::Vector3d::UnitY();       // unit, root to tip
+  double span_width_m = 0.0;  // the element's extent along the span, > 0
+  double chord_m = 0.0;       // > 0
+};
+
 struct DiskFlowProgress {
   std::int64_t step = 0;        // steps done in this run
   std::int64_t max_steps = 0;   // the run's limit
@@ -279,6 +291,23 @@ class ActuatorDiskFlow {
   DiskFlowRun run_lines(const std::vector<airloads::RotorDiskState>& rotors,
                         const std::function<void(const DiskFlowProgress&)>& progress = {});
 
+  // ---- actuator lines driven from outside (tight coupling) -----------------------------------
+  // Needs rotor_model = actuator_line (its kernel and sampling are used; LbmInputError
+  // otherwise). One exchange per lattice step:
+  //   sample_line_elements(elements) — the air at each element (case frame, m/s) with the
+  //     line's sampling, its projection stencil built and kept for the step;
+  //   step_line_elements(forces) — each element's force of the air on the blade [N, case frame]
+  //     given to the fluid with the opposite sign through that stencil (exactly, to rounding),
+  //     then one lattice step.
+  // Elements as LineElement; LbmInputError for a bad element (actuator_line.hpp) or a force
+  // count that differs from the last sample's element count.
+  std::vector<Eigen::Vector3d> sample_line_elements(std::span<const LineElement> elements);
+  void step_line_elements(std::span<const Eigen::Vector3d> force_on_blade_N);
+  double time_step_s() const { return units_.dt_s(); }
+  std::int64_t time_step() const;  // lattice steps since the field started (level 0)
+  // DivergenceError (with the usual hint) if the field is not finite.
+  void check_divergence() const;
+
   // Air velocity (case frame, m/s) at a case-frame point, trilinear between cell centres.
   Eigen::Vector3d velocity_m_s(const Eigen::Vector3d& point_m) const;
 
@@ -325,6 +354,9 @@ class ActuatorDiskFlow {
   std::vector<RotorCells> rotor_cells_;
   std::vector<airloads::DiskLoad> last_loads_;  // per rotor, from the previous run (may be empty)
   std::vector<int> body_ids_;                   // solver object id of each body
+  // The elements and stencil of the last sample_line_elements.
+  std::vector<ActuatorPoint> line_points_;
+  KernelStencil line_stencil_;
 };
 
 }  // namespace rotorcouple::lbm

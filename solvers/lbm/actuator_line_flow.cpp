@@ -447,4 +447,58 @@ DiskFlowRun ActuatorDiskFlow::run_lines(
   return result;
 }
 
+std::vector<Eigen::Vector3d> ActuatorDiskFlow::sample_line_elements(
+    std::span<const LineElement> elements) {
+  if (settings_.rotor_model != RotorModel::actuator_line)
+    throw LbmInputError("", "DiskFlowSettings.rotor_model", to_string(settings_.rotor_model),
+                        "actuator-line for lines driven from outside");
+  const double dx = units_.dx_m();
+  line_points_.resize(elements.size());
+  for (std::size_t n = 0; n < elements.size(); ++n) {
+    const LineElement& e = elements[n];
+    ActuatorPoint& p = line_points_[n];
+    p.position = as_vec3(lattice_coordinates(e.position_m));
+    p.chord_axis = as_vec3(e.chord_axis);
+    p.thickness_axis = as_vec3(e.thickness_axis);
+    p.span_axis = as_vec3(e.span_axis);
+    p.span_width = e.span_width_m / dx;
+    p.chord = e.chord_m / dx;
+    p.force = Vec3{};
+  }
+  const Solver& solver = lattice_->level(0);
+  const int threads =
+      solver.config().threads > 0 ? solver.config().threads : omp_get_max_threads();
+  rebuild_kernel_stencil(line_points_, settings_.line.kernel, solver.grid().size(), line_stencil_,
+                         threads);
+  const std::vector<Vec3> u =
+      sample_velocities(solver, line_points_, line_stencil_, settings_.line.sampling);
+  const double velocity_scale = dx / units_.dt_s();
+  std::vector<Eigen::Vector3d> out(u.size());
+  for (std::size_t n = 0; n < u.size(); ++n)
+    out[n] = Eigen::Vector3d(u[n][0], u[n][1], u[n][2]) * velocity_scale;
+  return out;
+}
+
+void ActuatorDiskFlow::step_line_elements(std::span<const Eigen::Vector3d> force_on_blade_N) {
+  if (force_on_blade_N.size() != line_points_.size() ||
+      line_stencil_.points() != line_points_.size())
+    throw LbmInputError("", "step_line_elements", std::to_string(force_on_blade_N.size()) + " forces",
+                        std::to_string(line_points_.size()) +
+                            " (one per element of the last sample_line_elements)");
+  for (std::size_t n = 0; n < line_points_.size(); ++n)
+    for (int a = 0; a < 3; ++a)
+      line_points_[n].force[static_cast<std::size_t>(a)] =
+          -units_.cell_force_to_lattice(force_on_blade_N[n](a));
+  lattice_->set_forces(0, project_forces(line_points_, line_stencil_));
+  lattice_->step(1);
+}
+
+std::int64_t ActuatorDiskFlow::time_step() const {
+  return lattice_->time_step();
+}
+
+void ActuatorDiskFlow::check_divergence() const {
+  lattice_->check_divergence();
+}
+
 }  // namespace rotorcouple::lbm

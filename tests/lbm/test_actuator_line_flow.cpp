@@ -3,6 +3,7 @@
 // momentum theory and the inflow against momentum theory.
 #include <gtest/gtest.h>
 
+#include <Eigen/Geometry>
 #include <cmath>
 #include <numbers>
 
@@ -136,6 +137,54 @@ TEST(ActuatorLineFlow, LineSettingsAreChecked) {
   const auto state = disk_state(rectangular_rotor(1.0, 4, 0.08),
                                 airloads::DiskGrid::uniform(0.1, 1.0, 6, 8), kOmega, 200.0);
   EXPECT_THROW(flow.run_lines({state}), LbmInputError);
+}
+
+// Lines driven from outside (tight coupling): the fluid receives exactly the opposite of the
+// forces given for the elements of the last sample, every step, to rounding; bad use is an
+// input error.
+TEST(ActuatorLineFlow, DrivenLinesGiveTheFluidExactlyTheirForces) {
+  const DiskFlowSettings s = line_settings();
+  ActuatorDiskFlow flow(s, sea_level(), {rectangular_rotor(1.0, 4, 0.08)}, {200.0});
+  std::vector<LineElement> elements(2);
+  for (std::size_t n = 0; n < elements.size(); ++n) {
+    LineElement& e = elements[n];
+    e.position_m = Eigen::Vector3d(0.5 + 0.1 * static_cast<double>(n), 0.03, 0.0) +
+                   flow.origin_m() +
+                   flow.units().dx_m() * Eigen::Vector3d(flow.grid_size()[0] / 2.0,
+                                                         flow.grid_size()[1] / 2.0,
+                                                         flow.grid_size()[2] / 2.0);
+    e.span_axis = Eigen::Vector3d::UnitX();
+    e.chord_axis = -Eigen::Vector3d::UnitY();
+    e.thickness_axis = e.span_axis.cross(e.chord_axis);
+    e.span_width_m = 0.1;
+    e.chord_m = 0.08;
+  }
+  const std::vector<Eigen::Vector3d> air = flow.sample_line_elements(elements);
+  ASSERT_EQ(air.size(), 2u);
+  for (const Eigen::Vector3d& u : air)
+    EXPECT_LT(u.norm(), 1e-12);  // the field starts at rest
+  const std::vector<Eigen::Vector3d> on_blade{{1.0, -2.0, 30.0}, {0.5, -1.0, 20.0}};
+  flow.step_line_elements(on_blade);
+  // total_momentum includes the half-force shift of the forces set: compare two steps with the
+  // same forces, so that it cancels.
+  const Vec3 before = flow.solver().total_momentum();
+  (void)flow.sample_line_elements(elements);
+  flow.step_line_elements(on_blade);
+  const Vec3 after = flow.solver().total_momentum();
+  EXPECT_EQ(flow.time_step(), 2);
+  for (std::size_t a = 0; a < 3; ++a) {
+    const double given = -flow.units().cell_force_to_lattice(on_blade[0](static_cast<int>(a)) +
+                                                             on_blade[1](static_cast<int>(a)));
+    // The sum over all cells rounds at about 1e-16 per cell.
+    EXPECT_NEAR(after[a] - before[a], given,
+                1e-15 * static_cast<double>(flow.grid_size().cells()))
+        << a;
+  }
+  EXPECT_THROW(flow.step_line_elements(std::vector<Eigen::Vector3d>(3)), LbmInputError);
+  DiskFlowSettings disk = s;
+  disk.rotor_model = RotorModel::disk;
+  ActuatorDiskFlow disk_flow(disk, sea_level(), {rectangular_rotor(1.0, 4, 0.08)}, {200.0});
+  EXPECT_THROW(disk_flow.sample_line_elements(elements), LbmInputError);
 }
 
 }  // namespace actuator_line_flow_test
