@@ -27,6 +27,7 @@
 #include "coupler/cfd_setup.hpp"
 #include "coupler/coupled_run.hpp"
 #include "coupler/restart_state.hpp"
+#include "coupler/tight_coupling.hpp"
 
 namespace rotorcouple::cli {
 namespace {
@@ -194,6 +195,65 @@ class RunProgress {
   Clock::time_point last_status_{};
 };
 
+// /coupling/mode "tight": the blades marched with the lattice's actuator lines
+// (coupler/tight_coupling.hpp). One log line per revolution; outputs in DIR/tight.
+int run_tight(const coupler::Case& c, const std::filesystem::path& output_dir, bool json,
+              std::ostream& out, std::ostream& err) {
+  coupler::TightRunOptions options;
+  options.output_dir = output_dir;
+  coupler::TightRunObserver observer;
+  observer.revolution_done = [&err](const coupler::TightRevolution& rev, int max_revolutions) {
+    err << "revolution " << rev.revolution << "/" << max_revolutions << "  t "
+        << printf_text("%.4f", rev.time_s) << " s";
+    for (const coupler::TightRotorRevolution& r : rev.rotors)
+      err << "  CT " << printf_text("%.6f", r.CT) << "  beta0 "
+          << printf_text("%.3f", r.flap_mean_deg) << " deg";
+    err << "  change " << (std::isfinite(rev.change) ? printf_text("%.2e", rev.change) : "-")
+        << "\n";
+  };
+  const coupler::TightRunResult r = coupler::run_tight(c, options, observer);
+  nlohmann::json j;
+  j["case"] = c.name;
+  j["coupling_mode"] = "tight";
+  j["converged"] = r.converged;
+  j["fixed_controls"] = true;
+  j["stop_reason"] = r.stop_reason;
+  j["revolutions"] = r.revolutions;
+  j["steps"] = r.steps;
+  j["steps_per_revolution"] = r.steps_per_revolution;
+  j["time_step_s"] = r.time_step_s;
+  j["wall_time_s"] = r.wall_time_s;
+  j["seconds_per_revolution"] = r.seconds_per_revolution;
+  j["mlups"] = r.mlups;
+  j["rotors"] = r.rotors;
+  j["output_dir"] = output_dir.string();
+  j["files"] = nlohmann::json::array();
+  for (const auto& f : r.files)
+    j["files"].push_back(f.string());
+  if (json) {
+    out << j.dump(2) << "\n";
+  } else {
+    out << "case " << c.name << ": tight coupling with the lattice's actuator lines: "
+        << (r.converged ? "periodic" : "NOT periodic") << " (" << r.stop_reason << ")\n"
+        << r.lattice_description << "\n\n";
+    for (const auto& rotor : r.rotors) {
+      out << "rotor " << rotor["name"].get<std::string>() << ": CT "
+          << printf_text("%.6f", rotor["CT"].get<double>()) << ", CQ "
+          << printf_text("%.7f", rotor["CQ"].get<double>());
+      if (!rotor["FM"].is_null()) out << ", FM " << printf_text("%.3f", rotor["FM"].get<double>());
+      out << ", collective " << printf_text("%.3f", rotor["collective_deg"].get<double>())
+          << " deg, coning " << printf_text("%.3f", rotor["flap_mean_deg"].get<double>())
+          << " deg\n";
+    }
+    out << r.revolutions << " revolutions of " << r.steps_per_revolution << " steps, "
+        << duration_text(r.wall_time_s) << " (" << printf_text("%.1f", r.seconds_per_revolution)
+        << " s per revolution, " << printf_text("%.0f", r.mlups) << " MLUPS)\n"
+        << "output: " << (output_dir / "tight").string() << "\n";
+  }
+  if (!r.converged) err << "rotorcouple run: not periodic: " << r.stop_reason << "\n";
+  return r.converged ? exit_success : exit_not_converged;
+}
+
 }  // namespace
 
 int run_run(const Arguments& args, std::ostream& out, std::ostream& err) {
@@ -201,6 +261,15 @@ int run_run(const Arguments& args, std::ostream& out, std::ostream& err) {
   coupler::Case c = coupler::load_case(case_path);
   const bool fixed_controls = args.flag("fixed-controls");
   if (fixed_controls) c.trim.reset();
+  if (c.coupling.mode == coupler::CouplingMode::tight) {
+    if (args.flag("resume"))
+      throw coupler::CaseError(c.file.string(), "/coupling/mode", "\"tight\" with --resume",
+                               "a loose mode for --resume (a tight run is not restartable yet: "
+                               "run it again from the start)");
+    const std::filesystem::path dir =
+        args.option("output") ? std::filesystem::absolute(*args.option("output")) : c.output.dir;
+    return run_tight(c, dir, args.flag("json"), out, err);
+  }
   coupler::CoupledRunOptions options;
   options.output_dir =
       args.option("output") ? std::filesystem::absolute(*args.option("output")) : c.output.dir;

@@ -158,9 +158,10 @@ constexpr std::array<EnumName<BodyWall>, 2> body_walls{{
     {"halfway-bounce-back", BodyWall::halfway_bounce_back},
     {"interpolated-bounce-back", BodyWall::interpolated_bounce_back},
 }};
-constexpr std::array<EnumName<CouplingMode>, 2> coupling_modes{{
+constexpr std::array<EnumName<CouplingMode>, 3> coupling_modes{{
     {"delta-airloads", CouplingMode::delta_airloads},
     {"inflow", CouplingMode::inflow},
+    {"tight", CouplingMode::tight},
 }};
 constexpr std::array<EnumName<AccelerationMethod>, 4> acceleration_methods{{
     {"none", AccelerationMethod::none},
@@ -1304,8 +1305,32 @@ CouplingSettings read_coupling(std::optional<JsonObjectReader> in) {
   }
   if (s.mode == CouplingMode::inflow)
     in->forbid("averaging", "it averages delta airloads (mode is \"inflow\")");
+  if (s.mode == CouplingMode::tight) {
+    for (const char* key : {"averaging", "acceleration", "tolerance", "max_cycles"})
+      in->forbid(key, "it belongs to the cycle loop (mode is \"tight\": see /coupling/tight)");
+  } else {
+    in->forbid("tight", "it sets the tight coupling (mode is not \"tight\")");
+  }
   s.averaging = read_averaging(in->optional_object(
       "averaging", "averaging of the cycles once the residual is the CFD's noise"));
+  if (auto t = in->optional_object("tight", "the time-marched coupling (mode \"tight\")")) {
+    TightCouplingSettings& ts = s.tight;
+    ts.exchange_interval_steps = static_cast<int>(
+        t->optional_integer("exchange_interval_steps", 1, IntegerRange::closed(1, 100),
+                            "lattice steps between exchanges of air and loads"));
+    ts.max_revolutions = static_cast<int>(t->optional_integer(
+        "max_revolutions", 30, IntegerRange::closed(1, 10000), "revolutions marched at most"));
+    ts.average_revolutions = static_cast<int>(
+        t->optional_integer("average_revolutions", 4, IntegerRange::closed(1, 100),
+                            "revolutions averaged for the periodicity test and the outputs"));
+    ts.periodic_tolerance = t->optional_number(
+        "periodic_tolerance", 2e-3, Range::open(0.0, 1.0), "-",
+        "largest relative change of the averaged thrust and torque for a periodic state");
+    ts.history_interval_steps = static_cast<int>(
+        t->optional_integer("history_interval_steps", 1, IntegerRange::closed(1, 100000),
+                            "lattice steps between rows of the time history"));
+    t->finish();
+  }
   in->finish();
   return s;
 }
@@ -1341,6 +1366,12 @@ void check_consistency(const Case& c, JsonObjectReader& root) {
               "coupling replaces the inflow model by the CFD's map)");
   if (external && c.cfd.solver == CfdSolver::none)
     root.fail("cfd", "a CFD solver other than \"none\" (the external inflow comes from it)");
+  if (c.coupling.mode == CouplingMode::tight &&
+      (c.cfd.solver != CfdSolver::lbm || !c.cfd.lbm || c.cfd.lbm->rotor_model != LbmRotorModel::actuator_line))
+    root.fail("coupling",
+              "coupling mode \"delta-airloads\" or \"inflow\", or /cfd/solver \"lbm\" with "
+              "/cfd/lbm/rotor_model \"actuator-line\" (tight coupling marches the blades with "
+              "the lattice's actuator lines; the time-accurate disk modes are not built yet)");
 }
 
 }  // namespace

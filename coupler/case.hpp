@@ -401,6 +401,20 @@ struct CfdSettings {
 enum class CouplingMode {
   delta_airloads,  // the CFD returns airloads, the increment is added to the lifting line's
   inflow,          // the CFD returns an inflow map that the comprehensive model uses
+  tight,           // the blade dynamics marched with the CFD, exchanging every time step
+};
+
+// /coupling/tight (coupler/tight_coupling.hpp, docs/tight-coupling.md).
+struct TightCouplingSettings {
+  int exchange_interval_steps = 1;  // air and loads exchanged every this many lattice steps
+  int max_revolutions = 30;
+  // Periodic when the thrust and torque averaged over average_revolutions revolutions change
+  // less than periodic_tolerance (relative) from the average over the ones before. Four: a hover
+  // wake's starting vortex drifts away slowly (C-T at 8 cells/R: +0.06 % CT per revolution from
+  // revolution 12 to 24), which one-revolution windows take for periodic.
+  int average_revolutions = 4;
+  double periodic_tolerance = 2e-3;
+  int history_interval_steps = 1;  // a row of the time history every this many lattice steps
 };
 
 enum class AccelerationMethod { none, constant, aitken, iqn_ils };
@@ -436,6 +450,7 @@ struct CouplingSettings {
   // is larger (docs/coupler.md §2.1: the residual of a noisy fixed point cannot fall below it).
   double noise_factor = 2.0;
   CycleAveragingSettings averaging;
+  TightCouplingSettings tight;  // mode tight only
 };
 
 struct OutputSettings {

@@ -257,7 +257,7 @@ class MarchEngine {
   virtual void set_given_air(const Eigen::Vector3d* air, std::span<const double> azimuths) = 0;
   virtual std::span<const double> march_state() const = 0;
   virtual void set_controls(const Controls& controls) = 0;
-  virtual void march_motion(int b, MarchBlade& out) = 0;
+  virtual void march_motion(int b, double psi_b, MarchBlade& out) = 0;
   virtual void march_blade(int b, double psi_b, MarchBlade& out) = 0;
   virtual void march_step(double psi, double h) = 0;
 };
@@ -451,16 +451,18 @@ class PeriodicSolver final : public detail::MarchEngine {
   std::span<const double> march_state() const override { return y_; }
   void set_controls(const Controls& controls) override { controls_ = controls; }
 
-  // Motion of blade b (no loads) into out.
-  void march_motion(int b, MarchBlade& out) override {
+  // Motion and pitch of blade b at its azimuth psi_b (no loads) into out.
+  void march_motion(int b, double psi_b, MarchBlade& out) override {
     std::span<const double> q(y_.data(), n_q_);
     std::span<const double> dq(y_.data() + n_q_, n_q_);
     dynamics_.section_motion(b, q, dq, omega_, elements_.stations, motion_);
     out.angles = dynamics_.blade_angles(b, q, dq);
     out.elements.resize(n_elements_);
+    const double control = control_pitch(std::cos(psi_b), std::sin(psi_b));
     for (std::size_t e = 0; e < n_elements_; ++e) {
       MarchElement& m = out.elements[e];
       m.motion = motion_[e];
+      m.pitch_rad = control + twist_[e] + motion_[e].pitch_rad;
       m.r_R = elements_.stations[e].r_R;
       m.width_m = elements_.stations[e].width_m;
       m.chord_m = elements_.stations[e].chord_m;
@@ -468,7 +470,7 @@ class PeriodicSolver final : public detail::MarchEngine {
   }
   // Motion and loads of blade b at its azimuth psi_b in the given air, into out.
   void march_blade(int b, double psi_b, MarchBlade& out) override {
-    march_motion(b, out);
+    march_motion(b, psi_b, out);
     std::span<const double> q(y_.data(), n_q_);
     std::span<const double> dq(y_.data() + n_q_, n_q_);
     blade_loads(b, psi_b, q, dq, nullptr, std::span<double>(forcing_.data(), n_elements_), false);
@@ -1280,8 +1282,8 @@ struct RotorMarch::Impl {
   void update_motion() {
     for (int b = 0; b < static_cast<int>(blades.size()); ++b) {
       MarchBlade& blade = blades[static_cast<std::size_t>(b)];
-      solver->march_motion(b, blade);
       blade.azimuth_rad = blade_azimuth(b, time_s);
+      solver->march_motion(b, blade.azimuth_rad, blade);
       for (MarchElement& e : blade.elements)
         e.load = SectionLoad{};
     }

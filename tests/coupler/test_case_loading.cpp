@@ -36,6 +36,8 @@ const std::filesystem::path inflow_case = data_dir / "cases/inflow_coupling.json
 const std::filesystem::path relative_case = data_dir / "cases/subdir/relative_paths.json";
 const std::filesystem::path actuator_line_case =
     source_dir / "examples/actuator-line/caradonna-tung-8deg.json";
+const std::filesystem::path tight_case =
+    source_dir / "examples/actuator-line/caradonna-tung-tight.json";
 
 using rotorcouple::airloads::rad_per_deg;
 
@@ -689,7 +691,7 @@ std::map<std::string, DocumentedKey> documented_keys() {
 TEST(CaseDocumentation, EveryKeyReadIsDocumentedAsTheCodeReadsIt) {
   KeyCatalogue catalogue;
   for (const auto& path :
-       {caradonna_tung, uh60a, full_case, inflow_case, relative_case, actuator_line_case})
+       {caradonna_tung, uh60a, full_case, inflow_case, relative_case, actuator_line_case, tight_case})
     load_case(path, &catalogue);
   EXPECT_TRUE(catalogue.conflicts().empty())
       << "a key is read with different type/unit/default/range in different places: "
@@ -716,3 +718,28 @@ TEST(CaseDocumentation, EveryKeyReadIsDocumentedAsTheCodeReadsIt) {
   for (const auto& [pointer, key] : documented)
     EXPECT_TRUE(read.count(pointer) == 1) << "documented but never read: " << pointer;
 }
+
+// /coupling/mode "tight" (coupler/tight_coupling.hpp): its block is read, the cycle loop's keys
+// are refused, and it needs the lattice's actuator lines.
+TEST(CaseLoading, TightCouplingKeys) {
+  const Case c = load_case(tight_case);
+  EXPECT_EQ(c.coupling.mode, CouplingMode::tight);
+  EXPECT_EQ(c.coupling.tight.exchange_interval_steps, 1);
+  EXPECT_EQ(c.coupling.tight.average_revolutions, 4);
+  EXPECT_EQ(c.coupling.tight.max_revolutions, 60);
+  EXPECT_DOUBLE_EQ(c.coupling.tight.periodic_tolerance, 2e-3);
+  EXPECT_FALSE(c.trim.has_value());
+  const CaseError cycles = case_error(modified(tight_case, "/coupling/max_cycles", 5), tight_case);
+  EXPECT_EQ(cycles.location(), "/coupling/max_cycles") << cycles.what();
+  json disk_case = json::parse(modified(tight_case, "/cfd/lbm/rotor_model", "disk"));
+  disk_case["cfd"]["lbm"].erase("actuator_line");
+  const CaseError disk = case_error(disk_case.dump(), tight_case);
+  EXPECT_EQ(disk.location(), "/coupling") << disk.what();
+  const CaseError block =
+      case_error(modified(actuator_line_case, "/coupling/tight", json::object()), actuator_line_case);
+  EXPECT_EQ(block.location(), "/coupling/tight") << block.what();
+  const CaseError interval = case_error(
+      modified(tight_case, "/coupling/tight/exchange_interval_steps", 0), tight_case);
+  EXPECT_EQ(interval.location(), "/coupling/tight/exchange_interval_steps") << interval.what();
+}
+

@@ -1,0 +1,592 @@
+#include "coupler/tight_coupling.hpp"
+
+#include <Eigen/Geometry>
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <limits>
+#include <memory>
+#include <numbers>
+#include <optional>
+
+#include "airloads/input_error.hpp"
+#include "airloads/text_file.hpp"
+#include "coupler/cfd_setup.hpp"
+#include "coupler/comprehensive_setup.hpp"
+#include "solvers/comprehensive/rotor_march.hpp"
+#include "solvers/lbm/actuator_disk_flow.hpp"
+#include "solvers/lbm/filtered_lifting_line.hpp"
+
+namespace rotorcouple::coupler {
+namespace {
+
+constexpr double two_pi = 2.0 * std::numbers::pi;
+constexpr double tight_deg_per_rad = 180.0 / std::numbers::pi;
+
+std::string number(double v) {
+  char buffer[40];
+  std::snprintf(buffer, sizeof buffer, "%.9g", v);
+  return buffer;
+}
+
+// One rotor of the march: the comprehensive march, where its hub sits in the lattice, the
+// filtered lifting-line state of its blades and the sums of the revolution in progress.
+struct MarchedRotor {
+  std::string name;
+  std::unique_ptr<comprehensive::RotorModel> model;
+  std::optional<comprehensive::RotorMarch> march;
+  airloads::HubFrame frame;
+  double omega_rad_s = 0.0;
+  double force_unit_N = 0.0;   // rho A (Omega R)^2
+  double moment_unit_Nm = 0.0;  // ... x R
+  // Filtered lifting-line correction (lbm/filtered_lifting_line.hpp): element centres and
+  // boundaries along the span, optimal cores; per blade the circulation of the last exchange,
+  // the relaxed correction (m/s) and the lift direction (blade frame).
+  std::vector<double> station_m, boundary_m, optimal_width_m;
+  std::vector<std::vector<double>> circulation_m2_s, correction_m_s;
+  std::vector<std::vector<Eigen::Vector3d>> lift_axis;
+  // The revolution in progress, weighted by the lattice steps each exchange holds.
+  double weight = 0.0, thrust_sum = 0.0, torque_sum = 0.0;
+  double flap_sum = 0.0, flap_cos_sum = 0.0, flap_sin_sum = 0.0;
+  std::vector<double> thrust_per_m_sum, cl_sum;  // per element, all blades
+  // Completed revolutions: the means, and the sectional means.
+  std::vector<TightRotorRevolution> revolutions;
+  std::vector<std::vector<double>> thrust_per_m, cl;
+
+  std::size_t elements() const { return station_m.size(); }
+  int blades() const { return march->blade_count(); }
+
+  // Blade-frame vector -> case frame at blade azimuth psi.
+  Eigen::Vector3d to_case(const Eigen::Vector3d& v, double psi) const {
+    return v.x() * frame.radial_axis(psi) + v.y() * frame.tangential_axis(psi) +
+           v.z() * frame.thrust_axis();
+  }
+  Eigen::Vector3d to_blade(const Eigen::Vector3d& v, double psi) const {
+    return {v.dot(frame.radial_axis(psi)), v.dot(frame.tangential_axis(psi)),
+            v.dot(frame.thrust_axis())};
+  }
+};
+
+// The case's rotor models, with the comprehensive tip loss off where the lines take none
+// (/cfd/lbm/actuator_line/tip_loss false).
+std::unique_ptr<comprehensive::RotorModel> march_model(const Case& c, std::size_t i) {
+  comprehensive::RotorModelInput input = rotor_model_input(c, i);
+  if (!c.cfd.lbm->line.tip_loss) input.tip_loss = airloads::TipLoss();
+  return std::make_unique<comprehensive::RotorModel>(input, comprehensive_settings(c));
+}
+
+// The elements of every blade of `r` turned on by dpsi from where the march has them (the held
+// steps between exchanges turn the blades rigidly with the shaft), appended to `out`.
+void append_elements(const MarchedRotor& r, double dpsi, std::vector<lbm::LineElement>& out) {
+  for (const comprehensive::MarchBlade& b : r.march->blades()) {
+    const double psi = b.azimuth_rad + dpsi;
+    for (const comprehensive::MarchElement& e : b.elements) {
+      const comprehensive::SectionMotion& m = e.motion;
+      // The chord from the leading edge to the trailing edge: the forward axis turned up by the
+      // pitch, reversed.
+      const Eigen::Vector3d leading = std::cos(e.pitch_rad) * m.forward + std::sin(e.pitch_rad) * m.normal;
+      lbm::LineElement le;
+      le.position_m = r.frame.origin_m + r.to_case(m.position_m, psi);
+      le.span_axis = r.to_case(m.span, psi).normalized();
+      le.chord_axis = r.to_case(-leading, psi).normalized();
+      le.thickness_axis = le.span_axis.cross(le.chord_axis);
+      le.span_width_m = e.width_m;
+      le.chord_m = e.chord_m;
+      out.push_back(le);
+    }
+  }
+}
+
+// The loads of the last evaluate() as forces of the air on each element [N, case frame], scaled
+// by `ramp`, turned on by dpsi.
+void append_forces(const MarchedRotor& r, double dpsi, double ramp,
+                   std::vector<Eigen::Vector3d>& out) {
+  for (const comprehensive::MarchBlade& b : r.march->blades())
+    for (const comprehensive::MarchElement& e : b.elements)
+      out.push_back(ramp * e.width_m * r.to_case(e.load.force_N_per_m, b.azimuth_rad + dpsi));
+}
+
+TightRotorRevolution mean_of(const std::vector<TightRotorRevolution>& revs, std::size_t first,
+                             std::size_t count) {
+  TightRotorRevolution m;
+  const double w = 1.0 / static_cast<double>(count);
+  for (std::size_t q = first; q < first + count; ++q) {
+    const TightRotorRevolution& r = revs[q];
+    m.thrust_N += w * r.thrust_N;
+    m.torque_Nm += w * r.torque_Nm;
+    m.power_W += w * r.power_W;
+    m.CT += w * r.CT;
+    m.CQ += w * r.CQ;
+    m.flap_mean_deg += w * r.flap_mean_deg;
+    m.flap_cos_deg += w * r.flap_cos_deg;
+    m.flap_sin_deg += w * r.flap_sin_deg;
+  }
+  return m;
+}
+
+// The least-squares trend of values[first, first + count) per revolution, times count: how far
+// a straight line through them moves over the window.
+double trend_over(const std::vector<TightRotorRevolution>& revs, std::size_t first,
+                  std::size_t count, double TightRotorRevolution::*quantity) {
+  const double n = static_cast<double>(count);
+  const double x_mean = 0.5 * (n - 1.0);
+  double y_mean = 0.0;
+  for (std::size_t q = 0; q < count; ++q)
+    y_mean += revs[first + q].*quantity / n;
+  double sxy = 0.0, sxx = 0.0;
+  for (std::size_t q = 0; q < count; ++q) {
+    const double x = static_cast<double>(q) - x_mean;
+    sxy += x * (revs[first + q].*quantity - y_mean);
+    sxx += x * x;
+  }
+  return sxx > 0.0 ? std::abs(sxy / sxx) * n : 0.0;
+}
+
+std::vector<double> sectional_mean(const std::vector<std::vector<double>>& revs,
+                                   std::size_t first, std::size_t count) {
+  std::vector<double> m(revs[first].size(), 0.0);
+  for (std::size_t q = first; q < first + count; ++q)
+    for (std::size_t e = 0; e < m.size(); ++e)
+      m[e] += revs[q][e] / static_cast<double>(count);
+  return m;
+}
+
+class TightRun {
+ public:
+  TightRun(const Case& c, const TightRunOptions& options, const TightRunObserver& observer)
+      : c_(c), options_(options), observer_(observer), settings_(c.coupling.tight) {}
+
+  TightRunResult run() {
+    const auto start = std::chrono::steady_clock::now();
+    check_case();
+    build_rotors();
+    build_flow();
+    march();
+    result_.wall_time_s =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    result_.seconds_per_revolution =
+        result_.steps > 0 ? result_.wall_time_s * static_cast<double>(result_.steps_per_revolution) /
+                                static_cast<double>(result_.steps)
+                          : 0.0;
+    write_outputs(true);
+    return result_;
+  }
+
+ private:
+  void check_case() const {
+    if (c_.coupling.mode != CouplingMode::tight)
+      throw CaseError(c_.file.string(), "/coupling/mode", std::string(to_string(c_.coupling.mode)),
+                      "\"tight\" for a tight coupling run");
+    if (c_.trim && !c_.trim->targets.empty())
+      throw CaseError(c_.file.string(), "/trim", "a trim block",
+                      "no trim with /coupling/mode \"tight\": a trim while time-marching is not "
+                      "built yet (run with --fixed-controls to march at the case's controls)");
+    if (options_.output_dir.empty())
+      throw CaseError(c_.file.string(), "/output/dir", "\"\"", "an output directory for the run");
+  }
+
+  // Each rotor's starting point: its periodic response at the case's controls with the
+  // comprehensive inflow model.
+  void build_rotors() {
+    const double rho = c_.atmosphere.state.density_kg_m3;
+    for (std::size_t i = 0; i < c_.rotors.size(); ++i) {
+      const RotorDefinition& def = c_.rotors[i];
+      MarchedRotor r;
+      r.name = def.geometry.name;
+      r.model = march_model(c_, i);
+      const comprehensive::FlightCondition flight = rotor_flight_condition(c_, i);
+      const comprehensive::RotorSolution start = r.model->solve(rotor_controls(def), flight);
+      start_thrust_N_.push_back(start.thrust_N);
+      r.march.emplace(*r.model, start.controls, flight, start.periodic_state,
+                      def.geometry.azimuth_phase_rad);
+      r.frame = airloads::HubFrame::of(def.geometry);
+      r.omega_rad_s = def.omega_rad_s;
+      const double tip = def.tip_speed_m_s();
+      r.force_unit_N = rho * def.geometry.disk_area_m2() * tip * tip;
+      r.moment_unit_Nm = r.force_unit_N * def.geometry.radius_m;
+      const auto& first = r.march->blades().front().elements;
+      r.boundary_m.push_back(first.front().r_R * def.geometry.radius_m - 0.5 * first.front().width_m);
+      for (const comprehensive::MarchElement& e : first) {
+        r.station_m.push_back(e.r_R * def.geometry.radius_m);
+        r.boundary_m.push_back(r.boundary_m.back() + e.width_m);
+        r.optimal_width_m.push_back(c_.cfd.lbm->line.optimal_core_chords * e.chord_m);
+      }
+      const std::size_t n = r.elements(), nb = static_cast<std::size_t>(r.blades());
+      r.circulation_m2_s.assign(nb, std::vector<double>(n, 0.0));
+      r.correction_m_s.assign(nb, std::vector<double>(n, 0.0));
+      r.lift_axis.assign(nb, std::vector<Eigen::Vector3d>(n, Eigen::Vector3d::UnitZ()));
+      r.thrust_per_m_sum.assign(n, 0.0);
+      r.cl_sum.assign(n, 0.0);
+      rotors_.push_back(std::move(r));
+    }
+  }
+
+  void build_flow() {
+    const lbm::DiskFlowSettings settings =
+        lbm_adapter_settings(c_, lbm::DiskLoadMode::blade_element).flow;
+    std::vector<airloads::RotorGeometry> geometries;
+    std::vector<double> thrust_estimate_N;
+    for (std::size_t i = 0; i < c_.rotors.size(); ++i) {
+      geometries.push_back(c_.rotors[i].geometry);
+      // The wake speed that sets the lattice velocity scale (units.hpp); a rotor trimmed to
+      // little or negative thrust still needs one.
+      thrust_estimate_N.push_back(std::max(start_thrust_N_[i], 1e-3 * rotors_[i].force_unit_N));
+    }
+    flow_ = std::make_unique<lbm::ActuatorDiskFlow>(
+        settings, flow_conditions(c_, c_.flight.disk_angle_rad), geometries, thrust_estimate_N);
+    std::string text = flow_->units().describe();
+    if (!text.empty() && text.back() != '\n') text += '\n';
+    text += flow_->describe_boundaries();
+    for (const std::string& w : flow_->units().warnings())
+      text += "\nwarning: " + w;
+    result_.lattice_description = text;
+    const lbm::ActuatorLineSettings& ls = flow_->settings().line;
+    les_core_m_ = flow_->units().dx_m() *
+                  (ls.kernel.type == lbm::ProjectionKernelType::anisotropic_gaussian
+                       ? std::sqrt(ls.kernel.chord_width * ls.kernel.thickness_width)
+                       : ls.kernel.width);
+  }
+
+  // Step 1 of the scheme for every rotor: the air at the elements, corrected, into each march.
+  void exchange(double ramp) {
+    elements_.clear();
+    for (const MarchedRotor& r : rotors_)
+      append_elements(r, 0.0, elements_);
+    const std::vector<Eigen::Vector3d> air_case = flow_->sample_line_elements(elements_);
+    const lbm::ActuatorLineSettings& ls = flow_->settings().line;
+    const double rho = c_.atmosphere.state.density_kg_m3;
+    std::size_t p = 0;
+    for (MarchedRotor& r : rotors_) {
+      if (ls.filtered_lifting_line) {
+        for (std::size_t b = 0; b < r.circulation_m2_s.size(); ++b) {
+          const std::vector<double> target = lbm::filtered_lifting_line_correction(
+              r.station_m, r.boundary_m, r.circulation_m2_s[b], r.optimal_width_m, les_core_m_);
+          for (std::size_t e = 0; e < target.size(); ++e)
+            r.correction_m_s[b][e] += ls.correction_relaxation * (target[e] - r.correction_m_s[b][e]);
+        }
+      }
+      air_.clear();
+      for (std::size_t b = 0; b < r.march->blades().size(); ++b) {
+        const double psi = r.march->blades()[b].azimuth_rad;
+        for (std::size_t e = 0; e < r.elements(); ++e) {
+          Eigen::Vector3d a = r.to_blade(air_case[p++], psi);
+          if (ls.filtered_lifting_line) a += r.correction_m_s[b][e] * r.lift_axis[b][e];
+          air_.push_back(a);
+        }
+      }
+      r.march->evaluate(air_);
+      // The circulation the fluid receives (ramped) and the lift direction, for the next
+      // correction: normal to the relative wind in the section plane.
+      for (std::size_t b = 0; b < r.march->blades().size(); ++b) {
+        const comprehensive::MarchBlade& blade = r.march->blades()[b];
+        for (std::size_t e = 0; e < r.elements(); ++e) {
+          const comprehensive::MarchElement& el = blade.elements[e];
+          r.circulation_m2_s[b][e] =
+              el.speed_m_s > 0.0 ? ramp * el.lift_N_per_m / (rho * el.speed_m_s) : 0.0;
+          const double phi = el.inflow_angle_rad;
+          r.lift_axis[b][e] = std::cos(phi) * el.motion.normal - std::sin(phi) * el.motion.forward;
+        }
+      }
+    }
+  }
+
+  // The loads of this exchange into the revolution's sums, weighted by the steps they hold.
+  void accumulate(double steps) {
+    const double rho = c_.atmosphere.state.density_kg_m3;
+    for (MarchedRotor& r : rotors_) {
+      r.weight += steps;
+      r.thrust_sum += steps * r.march->thrust_N();
+      r.torque_sum += steps * r.march->torque_Nm();
+      const comprehensive::MarchBlade& b1 = r.march->blades().front();
+      const double beta = b1.angles.flap_rad;
+      r.flap_sum += steps * beta;
+      r.flap_cos_sum += steps * beta * std::cos(b1.azimuth_rad);
+      r.flap_sin_sum += steps * beta * std::sin(b1.azimuth_rad);
+      for (const comprehensive::MarchBlade& b : r.march->blades())
+        for (std::size_t e = 0; e < r.elements(); ++e) {
+          const comprehensive::MarchElement& el = b.elements[e];
+          r.thrust_per_m_sum[e] += steps * el.load.force_N_per_m.z();
+          const double q = 0.5 * rho * el.speed_m_s * el.speed_m_s * el.chord_m;
+          r.cl_sum[e] += steps * (q > 0.0 ? el.lift_N_per_m / q : 0.0);
+        }
+    }
+  }
+
+  // A revolution is complete: its means, the periodicity measure.
+  double close_revolution(int revolution, double time_s, bool fresh) {
+    const auto window = static_cast<std::size_t>(settings_.average_revolutions);
+    const std::size_t skip = fresh ? 1 : 0;  // the ramp's revolution is not periodic
+    double change = 0.0;
+    TightRevolution rev;
+    rev.revolution = revolution;
+    rev.time_s = time_s;
+    for (MarchedRotor& r : rotors_) {
+      TightRotorRevolution m;
+      const double w = r.weight;
+      m.thrust_N = r.thrust_sum / w;
+      m.torque_Nm = r.torque_sum / w;
+      m.power_W = m.torque_Nm * r.omega_rad_s;
+      m.CT = m.thrust_N / r.force_unit_N;
+      m.CQ = m.torque_Nm / r.moment_unit_Nm;
+      m.flap_mean_deg = tight_deg_per_rad * r.flap_sum / w;
+      m.flap_cos_deg = tight_deg_per_rad * 2.0 * r.flap_cos_sum / w;
+      m.flap_sin_deg = tight_deg_per_rad * 2.0 * r.flap_sin_sum / w;
+      r.revolutions.push_back(m);
+      const double blades = static_cast<double>(r.blades());
+      std::vector<double> dT(r.elements()), cl(r.elements());
+      for (std::size_t e = 0; e < r.elements(); ++e) {
+        dT[e] = r.thrust_per_m_sum[e] / (w * blades);
+        cl[e] = r.cl_sum[e] / (w * blades);
+      }
+      r.thrust_per_m.push_back(dT);
+      r.cl.push_back(cl);
+      r.weight = r.thrust_sum = r.torque_sum = r.flap_sum = r.flap_cos_sum = r.flap_sin_sum = 0.0;
+      std::fill(r.thrust_per_m_sum.begin(), r.thrust_per_m_sum.end(), 0.0);
+      std::fill(r.cl_sum.begin(), r.cl_sum.end(), 0.0);
+      rev.rotors.push_back(m);
+      const std::size_t have = r.revolutions.size();
+      if (have < skip + 2 * window) {
+        change = std::numeric_limits<double>::infinity();
+        continue;
+      }
+      const TightRotorRevolution now = mean_of(r.revolutions, have - window, window);
+      const TightRotorRevolution before = mean_of(r.revolutions, have - 2 * window, window);
+      // The change of the window mean and the trend across both windows (a slow drift, the
+      // starting vortex leaving the box, moves both means alike and passes the first alone),
+      // relative to the value, or to 1e-4 of the rotor's force (moment) unit near zero.
+      const double thrust_scale = std::max(std::abs(now.thrust_N), 1e-4 * r.force_unit_N);
+      const double torque_scale = std::max(std::abs(now.torque_Nm), 1e-4 * r.moment_unit_Nm);
+      const std::size_t from = have - 2 * window;
+      const double thrust_change =
+          std::max(std::abs(now.thrust_N - before.thrust_N),
+                   trend_over(r.revolutions, from, 2 * window, &TightRotorRevolution::thrust_N)) /
+          thrust_scale;
+      const double torque_change =
+          std::max(std::abs(now.torque_Nm - before.torque_Nm),
+                   trend_over(r.revolutions, from, 2 * window, &TightRotorRevolution::torque_Nm)) /
+          torque_scale;
+      change = std::max({change, thrust_change, torque_change});
+    }
+    rev.change = change;
+    result_.history.push_back(rev);
+    return change;
+  }
+
+  void record_history_row(std::int64_t step, double time_s) {
+    std::string row = std::to_string(step) + "," + number(time_s);
+    for (const MarchedRotor& r : rotors_) {
+      double psi = r.march->azimuth_rad();
+      psi -= two_pi * std::floor(psi / two_pi);
+      row += "," + number(tight_deg_per_rad * psi) + "," + number(r.march->thrust_N()) + "," +
+             number(r.march->torque_Nm()) + "," + number(r.march->thrust_N() / r.force_unit_N);
+      for (const comprehensive::MarchBlade& b : r.march->blades())
+        row += "," + number(tight_deg_per_rad * b.angles.flap_rad);
+    }
+    history_rows_.push_back(std::move(row));
+  }
+
+  void march() {
+    const double dt = flow_->time_step_s();
+    const int k = settings_.exchange_interval_steps;
+    double omega_max = 0.0;
+    for (const MarchedRotor& r : rotors_)
+      omega_max = std::max(omega_max, r.omega_rad_s);
+    const auto steps_per_revolution =
+        static_cast<std::int64_t>(std::ceil(two_pi / (omega_max * dt)));
+    result_.steps_per_revolution = steps_per_revolution;
+    result_.time_step_s = dt;
+    const bool fresh = flow_->time_step() == 0;
+    const std::int64_t max_steps =
+        static_cast<std::int64_t>(settings_.max_revolutions) * steps_per_revolution;
+    std::int64_t steps = 0, revolution_start = 0, next_row = 0;
+    int revolution = 0;
+    const auto wall_start = std::chrono::steady_clock::now();
+    std::vector<Eigen::Vector3d> forces;
+    while (steps < max_steps) {
+      const double ramp =
+          fresh ? std::min(1.0, static_cast<double>(steps + 1) / static_cast<double>(steps_per_revolution))
+                : 1.0;
+      exchange(ramp);
+      const double time_s = static_cast<double>(steps) * dt;
+      if (steps >= next_row) {
+        record_history_row(steps, time_s);
+        next_row += settings_.history_interval_steps;
+      }
+      accumulate(static_cast<double>(k));
+      for (int j = 0; j < k; ++j) {
+        if (j > 0) {  // the held loads on blades turned on with the shaft
+          elements_.clear();
+          for (const MarchedRotor& r : rotors_)
+            append_elements(r, r.omega_rad_s * dt * j, elements_);
+          (void)flow_->sample_line_elements(elements_);
+        }
+        forces.clear();
+        for (const MarchedRotor& r : rotors_)
+          append_forces(r, r.omega_rad_s * dt * j, ramp, forces);
+        flow_->step_line_elements(forces);
+      }
+      for (MarchedRotor& r : rotors_)
+        r.march->advance(k * dt);
+      steps += k;
+      if (steps - revolution_start >= steps_per_revolution) {
+        flow_->check_divergence();
+        ++revolution;
+        revolution_start = steps;
+        const double change = close_revolution(revolution, static_cast<double>(steps) * dt, fresh);
+        result_.revolutions = revolution;
+        result_.steps = steps;
+        write_outputs(false);
+        if (observer_.revolution_done)
+          observer_.revolution_done(result_.history.back(), settings_.max_revolutions);
+        if (change <= settings_.periodic_tolerance) {
+          result_.converged = true;
+          break;
+        }
+      }
+    }
+    result_.steps = steps;
+    const double wall =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
+    result_.mlups = wall > 0.0 ? flow_->lattice().cell_updates_per_step() *
+                                     static_cast<double>(steps) / wall / 1e6
+                               : 0.0;
+    const std::string change =
+        result_.history.empty() ? "none" : significant_text(result_.history.back().change, 3);
+    result_.stop_reason =
+        (result_.converged ? "periodic after " : "not periodic after ") +
+        std::to_string(result_.revolutions) + " revolutions (" +
+        std::to_string(steps_per_revolution) + " steps each): change " + change + " (tolerance " +
+        significant_text(settings_.periodic_tolerance, 3) + ")";
+    rotor_summaries();
+  }
+
+  void rotor_summaries() {
+    result_.rotors = nlohmann::json::array();
+    const bool axial = c_.flight.speed_m_s == 0.0;
+    for (const MarchedRotor& r : rotors_) {
+      if (r.revolutions.empty()) continue;
+      const std::size_t use = std::min<std::size_t>(
+          r.revolutions.size(), static_cast<std::size_t>(settings_.average_revolutions));
+      const TightRotorRevolution m =
+          mean_of(r.revolutions, r.revolutions.size() - use, use);
+      nlohmann::json j;
+      j["name"] = r.name;
+      j["CT"] = m.CT;
+      j["CQ"] = m.CQ;
+      j["FM"] = axial && m.CT > 0.0 && m.CQ > 0.0
+                    ? nlohmann::json(std::pow(m.CT, 1.5) / (std::numbers::sqrt2 * m.CQ))
+                    : nlohmann::json(nullptr);
+      j["thrust_N"] = m.thrust_N;
+      j["torque_Nm"] = m.torque_Nm;
+      j["power_W"] = m.power_W;
+      j["flap_mean_deg"] = m.flap_mean_deg;
+      j["flap_cos_deg"] = m.flap_cos_deg;
+      j["flap_sin_deg"] = m.flap_sin_deg;
+      const comprehensive::Controls& u = r.march->controls();
+      j["collective_deg"] = tight_deg_per_rad * u.collective_rad;
+      j["cyclic_cos_deg"] = tight_deg_per_rad * u.cyclic_cos_rad;
+      j["cyclic_sin_deg"] = tight_deg_per_rad * u.cyclic_sin_rad;
+      j["averaged_revolutions"] = use;
+      result_.rotors.push_back(j);
+    }
+  }
+
+  // time_history.csv, revolutions.csv, sectional_loads.csv and (at the end) summary.json in
+  // output_dir/tight, each written to a temporary name and renamed.
+  void write_outputs(bool final) {
+    const std::filesystem::path dir = options_.output_dir / "tight";
+    std::filesystem::create_directories(dir);
+    result_.files.clear();
+
+    std::string header = "step,time_s";
+    for (const MarchedRotor& r : rotors_) {
+      header += "," + r.name + ".azimuth_deg," + r.name + ".thrust_N," + r.name + ".torque_Nm," +
+                r.name + ".CT";
+      for (int b = 1; b <= r.blades(); ++b)
+        header += "," + r.name + ".blade_" + std::to_string(b) + ".flap_deg";
+    }
+    std::string text = header + "\n";
+    for (const std::string& row : history_rows_)
+      text += row + "\n";
+    const std::filesystem::path history = dir / "time_history.csv";
+    airloads::write_text_file_atomically(history, text);
+    result_.files.push_back(history);
+
+    text = "revolution,time_s,change";
+    for (const MarchedRotor& r : rotors_)
+      for (const char* q : {"thrust_N", "torque_Nm", "power_W", "CT", "CQ", "flap_mean_deg",
+                            "flap_cos_deg", "flap_sin_deg"})
+        text += "," + r.name + "." + q;
+    text += "\n";
+    for (std::size_t n = 0; n < result_.history.size(); ++n) {
+      const TightRevolution& rev = result_.history[n];
+      text += std::to_string(rev.revolution) + "," + number(rev.time_s) + "," +
+              (std::isfinite(rev.change) ? number(rev.change) : std::string("inf"));
+      for (const TightRotorRevolution& m : rev.rotors)
+        for (double v : {m.thrust_N, m.torque_Nm, m.power_W, m.CT, m.CQ, m.flap_mean_deg,
+                         m.flap_cos_deg, m.flap_sin_deg})
+          text += "," + number(v);
+      text += "\n";
+    }
+    const std::filesystem::path revolutions = dir / "revolutions.csv";
+    airloads::write_text_file_atomically(revolutions, text);
+    result_.files.push_back(revolutions);
+
+    // Sectional loads over the last average_revolutions revolutions, all blades.
+    text = "rotor,r_R,thrust_N_per_m,cl\n";
+    for (const MarchedRotor& r : rotors_) {
+      if (r.thrust_per_m.empty()) continue;
+      const std::size_t use = std::min<std::size_t>(
+          r.thrust_per_m.size(), static_cast<std::size_t>(settings_.average_revolutions));
+      const std::vector<double> dT = sectional_mean(r.thrust_per_m, r.thrust_per_m.size() - use, use);
+      const std::vector<double> cl = sectional_mean(r.cl, r.cl.size() - use, use);
+      const auto& elements = r.march->blades().front().elements;
+      for (std::size_t e = 0; e < r.elements(); ++e)
+        text += r.name + "," + number(elements[e].r_R) + "," + number(dT[e]) + "," +
+                number(cl[e]) + "\n";
+    }
+    const std::filesystem::path sectional = dir / "sectional_loads.csv";
+    airloads::write_text_file_atomically(sectional, text);
+    result_.files.push_back(sectional);
+
+    if (!final) return;
+    nlohmann::json j;
+    j["converged"] = result_.converged;
+    j["stop_reason"] = result_.stop_reason;
+    j["revolutions"] = result_.revolutions;
+    j["steps"] = result_.steps;
+    j["steps_per_revolution"] = result_.steps_per_revolution;
+    j["exchange_interval_steps"] = settings_.exchange_interval_steps;
+    j["time_step_s"] = result_.time_step_s;
+    j["wall_time_s"] = result_.wall_time_s;
+    j["seconds_per_revolution"] = result_.seconds_per_revolution;
+    j["mlups"] = result_.mlups;
+    j["rotors"] = result_.rotors;
+    const std::filesystem::path summary = dir / "summary.json";
+    airloads::write_text_file_atomically(summary, j.dump(2) + "\n");
+    result_.files.push_back(summary);
+  }
+
+  const Case& c_;
+  const TightRunOptions& options_;
+  const TightRunObserver& observer_;
+  const TightCouplingSettings& settings_;
+  std::vector<MarchedRotor> rotors_;
+  std::vector<double> start_thrust_N_;
+  std::unique_ptr<lbm::ActuatorDiskFlow> flow_;
+  double les_core_m_ = 0.0;
+  std::vector<lbm::LineElement> elements_;
+  std::vector<Eigen::Vector3d> air_;
+  std::vector<std::string> history_rows_;
+  TightRunResult result_;
+};
+
+}  // namespace
+
+TightRunResult run_tight(const Case& c, const TightRunOptions& options,
+                         const TightRunObserver& observer) {
+  return TightRun(c, options, observer).run();
+}
+
+}  // namespace rotorcouple::coupler

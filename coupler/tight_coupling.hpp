@@ -1,0 +1,97 @@
+#pragma once
+// Tight coupling (/coupling/mode "tight", docs/tight-coupling.md): the comprehensive model's
+// blade dynamics marched in time together with the lattice's actuator lines, exchanging the air
+// at the blade elements and their loads every lattice step (or every k steps), as the LBM/Dymore
+// coupling of ../shared/papers/000_9c1a5f47ecbe5e62.txt §2 and the ARCS/LBM coupling of
+// 001_56bf191942366a1d.txt do.
+//
+// Scheme (conventional serial staggered, stated because its stability depends on it): at step
+// n the blades stand where the march has them at t_n;
+//   1. the lattice samples the air at every element (its line sampling: kernel, point or chord
+//      disk) in the field of t_n, plus the filtered lifting-line correction of the kernel's
+//      smoothing from the previous step's circulation (lbm/filtered_lifting_line.hpp);
+//   2. the comprehensive model evaluates the blade-element loads at t_n in that air;
+//   3. the lattice receives the opposite of those loads through the kernel and steps to t_{n+1};
+//   4. the blade dynamics step from t_n to t_{n+1} (RK4) with the air held.
+// The loads reach the fluid one step after they were formed from its velocity, and the blade
+// sees air one step old: explicit, first order in the coupling, stable while the air's response
+// to a load change within one step is small against the free stream (it is: the blade moves
+// half a cell per step). Exchanging every k steps holds the air and loads over k steps.
+//
+// Starting point: the comprehensive model's periodic response at the case's controls with its
+// own inflow model; the lattice starts from rest (or the free stream), the loads given to it
+// ramped up over the first revolution. The march ends when the thrust and torque averaged over
+// average_revolutions revolutions change less than periodic_tolerance from the average before
+// (converged), or at max_revolutions (not converged, never counted as converged).
+//
+// A trim while time-marching (a filtered-load Jacobian update of the controls, 001) is not built
+// yet: a case with a trim block is rejected; `rotorcouple run --fixed-controls` marches at the
+// case's controls.
+
+#include <cstdint>
+#include <filesystem>
+#include <functional>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "coupler/case.hpp"
+
+namespace rotorcouple::coupler {
+
+// One rotor's means over one revolution of the march.
+struct TightRotorRevolution {
+  double thrust_N = 0.0;
+  double torque_Nm = 0.0;
+  double power_W = 0.0;
+  double CT = 0.0;  // T / (rho A (Omega R)^2)
+  double CQ = 0.0;  // Q / (rho A (Omega R)^2 R)
+  // Blade 1 flapping over the revolution: beta_0 + beta_1c cos psi + beta_1s sin psi.
+  double flap_mean_deg = 0.0;
+  double flap_cos_deg = 0.0;
+  double flap_sin_deg = 0.0;
+};
+
+struct TightRevolution {
+  int revolution = 0;  // 1, 2, ...
+  double time_s = 0.0;  // at its end
+  std::vector<TightRotorRevolution> rotors;
+  // The periodicity measure after this revolution (+inf until enough revolutions exist).
+  double change = 0.0;
+};
+
+struct TightRunOptions {
+  std::filesystem::path output_dir;  // required
+};
+
+struct TightRunObserver {
+  std::function<void(const TightRevolution& revolution, int max_revolutions)> revolution_done;
+  std::function<void(std::string_view message)> note;
+};
+
+struct TightRunResult {
+  bool converged = false;
+  std::string stop_reason;
+  int revolutions = 0;
+  std::int64_t steps = 0;
+  std::int64_t steps_per_revolution = 0;
+  double time_step_s = 0.0;
+  double wall_time_s = 0.0;
+  double seconds_per_revolution = 0.0;  // wall time per revolution of the march
+  double mlups = 0.0;                   // lattice cell updates per second, millions
+  std::vector<TightRevolution> history;
+  // Per rotor: the means over the last average_revolutions revolutions (name, CT, CQ, FM in
+  // hover, thrust, power, flapping, controls) as `run --json` prints them.
+  nlohmann::json rotors = nlohmann::json::array();
+  std::string lattice_description;  // units, boundaries
+  std::vector<std::filesystem::path> files;  // written into output_dir/tight
+};
+
+// Runs the tight coupling of the case (Case::coupling.mode == tight, /cfd/solver "lbm" with
+// actuator lines, no trim block). Throws CaseError for a case it cannot run and lets the
+// solvers' errors through; the outputs of every completed revolution stay on disk.
+TightRunResult run_tight(const Case& c, const TightRunOptions& options,
+                         const TightRunObserver& observer = {});
+
+}  // namespace rotorcouple::coupler
