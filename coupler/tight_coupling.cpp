@@ -49,10 +49,12 @@ struct MarchedRotor {
   // The revolution in progress, weighted by the lattice steps each exchange holds.
   double weight = 0.0, thrust_sum = 0.0, torque_sum = 0.0;
   double flap_sum = 0.0, flap_cos_sum = 0.0, flap_sin_sum = 0.0;
-  std::vector<double> thrust_per_m_sum, cl_sum;  // per element, all blades
+  // Per element, all blades: thrust per span, cl on the relative wind, and c_n on the local
+  // rotational dynamic pressure 1/2 rho (Omega r)^2 c (NASA TM-81232 Table 17's "cl").
+  std::vector<double> thrust_per_m_sum, cl_sum, cn_sum;
   // Completed revolutions: the means, and the sectional means.
   std::vector<TightRotorRevolution> revolutions;
-  std::vector<std::vector<double>> thrust_per_m, cl;
+  std::vector<std::vector<double>> thrust_per_m, cl, cn;
 
   std::size_t elements() const { return station_m.size(); }
   int blades() const { return march->blade_count(); }
@@ -218,6 +220,7 @@ class TightRun {
       r.lift_axis.assign(nb, std::vector<Eigen::Vector3d>(n, Eigen::Vector3d::UnitZ()));
       r.thrust_per_m_sum.assign(n, 0.0);
       r.cl_sum.assign(n, 0.0);
+      r.cn_sum.assign(n, 0.0);
       rotors_.push_back(std::move(r));
     }
   }
@@ -309,6 +312,12 @@ class TightRun {
           r.thrust_per_m_sum[e] += steps * el.load.force_N_per_m.z();
           const double q = 0.5 * rho * el.speed_m_s * el.speed_m_s * el.chord_m;
           r.cl_sum[e] += steps * (q > 0.0 ? el.lift_N_per_m / q : 0.0);
+          // Normal to the chord, up: the forward axis turned up by the pitch, turned by 90 deg.
+          const Eigen::Vector3d chord_normal =
+              std::cos(el.pitch_rad) * el.motion.normal - std::sin(el.pitch_rad) * el.motion.forward;
+          const double speed = r.omega_rad_s * el.motion.position_m.norm();
+          const double q_rot = 0.5 * rho * speed * speed * el.chord_m;
+          r.cn_sum[e] += steps * (q_rot > 0.0 ? el.load.force_N_per_m.dot(chord_normal) / q_rot : 0.0);
         }
     }
   }
@@ -334,16 +343,19 @@ class TightRun {
       m.flap_sin_deg = tight_deg_per_rad * 2.0 * r.flap_sin_sum / w;
       r.revolutions.push_back(m);
       const double blades = static_cast<double>(r.blades());
-      std::vector<double> dT(r.elements()), cl(r.elements());
+      std::vector<double> dT(r.elements()), cl(r.elements()), cn(r.elements());
       for (std::size_t e = 0; e < r.elements(); ++e) {
         dT[e] = r.thrust_per_m_sum[e] / (w * blades);
         cl[e] = r.cl_sum[e] / (w * blades);
+        cn[e] = r.cn_sum[e] / (w * blades);
       }
       r.thrust_per_m.push_back(dT);
       r.cl.push_back(cl);
+      r.cn.push_back(cn);
       r.weight = r.thrust_sum = r.torque_sum = r.flap_sum = r.flap_cos_sum = r.flap_sin_sum = 0.0;
       std::fill(r.thrust_per_m_sum.begin(), r.thrust_per_m_sum.end(), 0.0);
       std::fill(r.cl_sum.begin(), r.cl_sum.end(), 0.0);
+      std::fill(r.cn_sum.begin(), r.cn_sum.end(), 0.0);
       rev.rotors.push_back(m);
       const std::size_t have = r.revolutions.size();
       if (have < skip + 2 * window) {
@@ -534,17 +546,18 @@ class TightRun {
     result_.files.push_back(revolutions);
 
     // Sectional loads over the last average_revolutions revolutions, all blades.
-    text = "rotor,r_R,thrust_N_per_m,cl\n";
+    text = "rotor,r_R,thrust_N_per_m,cl,cn_Omega_r\n";
     for (const MarchedRotor& r : rotors_) {
       if (r.thrust_per_m.empty()) continue;
       const std::size_t use = std::min<std::size_t>(
           r.thrust_per_m.size(), static_cast<std::size_t>(settings_.average_revolutions));
       const std::vector<double> dT = sectional_mean(r.thrust_per_m, r.thrust_per_m.size() - use, use);
       const std::vector<double> cl = sectional_mean(r.cl, r.cl.size() - use, use);
+      const std::vector<double> cn = sectional_mean(r.cn, r.cn.size() - use, use);
       const auto& elements = r.march->blades().front().elements;
       for (std::size_t e = 0; e < r.elements(); ++e)
         text += r.name + "," + number(elements[e].r_R) + "," + number(dT[e]) + "," +
-                number(cl[e]) + "\n";
+                number(cl[e]) + "," + number(cn[e]) + "\n";
     }
     const std::filesystem::path sectional = dir / "sectional_loads.csv";
     airloads::write_text_file_atomically(sectional, text);
