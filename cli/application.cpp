@@ -35,7 +35,9 @@ const std::vector<Command>& commands() {
       {"run",
        "run CASE.json [--output DIR] [--resume] [--fixed-controls] [--json]",
        "coupled run: trim, CFD, delta airloads, retrim to convergence (restartable with --resume; "
-       "--fixed-controls: at the case's controls, without its trim block)",
+       "--fixed-controls: at the case's controls, without its trim block); with /coupling/mode "
+       "\"tight\" the blades marched with the lattice's actuator lines, trimmed while marching "
+       "(outputs in DIR/tight)",
        {1, 1, {"json", "resume", "fixed-controls"}, {"output"}},
        run_run},
       {"sweep",

@@ -8,6 +8,11 @@
 // (default: the case's output.dir): history.csv/json, maps/ (final c_CFD, c_total, Δc, inflow
 // per rotor), cycles/cycle-NNN/ (what the CFD wrote), plots/ (gnuplot scripts, data, PNG),
 // restart/ (what --resume continues from).
+// With /coupling/mode "tight" there are no cycles: the blade dynamics are marched in time with
+// the lattice's actuator lines (coupler/tight_coupling.hpp), trimmed while time-marching if the
+// case has a trim block (and not --fixed-controls); one log line per revolution; DIR/tight holds
+// time_history.csv, revolutions.csv, sectional_loads.csv and summary.json. Not restartable yet
+// (--resume is an error).
 #include <unistd.h>
 
 #include <chrono>
@@ -198,7 +203,7 @@ class RunProgress {
 // /coupling/mode "tight": the blades marched with the lattice's actuator lines
 // (coupler/tight_coupling.hpp). One log line per revolution; outputs in DIR/tight.
 int run_tight(const coupler::Case& c, const std::filesystem::path& output_dir, bool json,
-              std::ostream& out, std::ostream& err) {
+              bool fixed_controls, std::ostream& out, std::ostream& err) {
   coupler::TightRunOptions options;
   options.output_dir = output_dir;
   coupler::TightRunObserver observer;
@@ -208,15 +213,22 @@ int run_tight(const coupler::Case& c, const std::filesystem::path& output_dir, b
     for (const coupler::TightRotorRevolution& r : rev.rotors)
       err << "  CT " << printf_text("%.6f", r.CT) << "  beta0 "
           << printf_text("%.3f", r.flap_mean_deg) << " deg";
-    err << "  change " << (std::isfinite(rev.change) ? printf_text("%.2e", rev.change) : "-")
-        << "\n";
+    err << "  change " << (std::isfinite(rev.change) ? printf_text("%.2e", rev.change) : "-");
+    if (!std::isnan(rev.trim_residual))
+      err << "  trim residual " << printf_text("%.2f", rev.trim_residual) << " (collective "
+          << printf_text("%.3f", rev.rotors.front().collective_deg) << " deg)";
+    err << "\n";
   };
   const coupler::TightRunResult r = coupler::run_tight(c, options, observer);
   nlohmann::json j;
   j["case"] = c.name;
   j["coupling_mode"] = "tight";
   j["converged"] = r.converged;
-  j["fixed_controls"] = true;
+  j["fixed_controls"] = fixed_controls;
+  if (!r.trim.empty()) {
+    j["trim"] = r.trim;
+    j["start_trim"] = r.start_trim;
+  }
   j["stop_reason"] = r.stop_reason;
   j["revolutions"] = r.revolutions;
   j["steps"] = r.steps;
@@ -233,8 +245,10 @@ int run_tight(const coupler::Case& c, const std::filesystem::path& output_dir, b
   if (json) {
     out << j.dump(2) << "\n";
   } else {
-    out << "case " << c.name << ": tight coupling with the lattice's actuator lines: "
-        << (r.converged ? "periodic" : "NOT periodic") << " (" << r.stop_reason << ")\n"
+    out << "case " << c.name << ": tight coupling with the lattice's actuator lines"
+        << (r.trim.empty() ? ", fixed controls (no trim)" : ", trimmed while time-marching")
+        << ": " << (r.converged ? "converged" : "NOT converged") << " (" << r.stop_reason
+        << ")\n"
         << r.lattice_description << "\n\n";
     for (const auto& rotor : r.rotors) {
       out << "rotor " << rotor["name"].get<std::string>() << ": CT "
@@ -250,7 +264,7 @@ int run_tight(const coupler::Case& c, const std::filesystem::path& output_dir, b
         << " s per revolution, " << printf_text("%.0f", r.mlups) << " MLUPS)\n"
         << "output: " << (output_dir / "tight").string() << "\n";
   }
-  if (!r.converged) err << "rotorcouple run: not periodic: " << r.stop_reason << "\n";
+  if (!r.converged) err << "rotorcouple run: not converged: " << r.stop_reason << "\n";
   return r.converged ? exit_success : exit_not_converged;
 }
 
@@ -268,7 +282,7 @@ int run_run(const Arguments& args, std::ostream& out, std::ostream& err) {
                                "run it again from the start)");
     const std::filesystem::path dir =
         args.option("output") ? std::filesystem::absolute(*args.option("output")) : c.output.dir;
-    return run_tight(c, dir, args.flag("json"), out, err);
+    return run_tight(c, dir, args.flag("json"), fixed_controls, out, err);
   }
   coupler::CoupledRunOptions options;
   options.output_dir =

@@ -415,6 +415,13 @@ struct TightCouplingSettings {
   int average_revolutions = 4;
   double periodic_tolerance = 2e-3;
   int history_interval_steps = 1;  // a row of the time history every this many lattice steps
+  // Trim while time-marching (the case's /trim block; ../shared/papers/001_56bf191942366a1d.txt):
+  // the target quantities through a second-order Butterworth low-pass filter of this cutoff, the
+  // controls updated by a Newton step with the comprehensive trim's Jacobian every
+  // trim_interval_revolutions revolutions while a filtered target is outside its tolerance.
+  int trim_interval_revolutions = 3;
+  double filter_cutoff_per_rev = 0.25;
+  double trim_relaxation = 1.0;  // fraction of the Newton step taken
 };
 
 enum class AccelerationMethod { none, constant, aitken, iqn_ils };

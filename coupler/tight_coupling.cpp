@@ -14,9 +14,12 @@
 #include "airloads/text_file.hpp"
 #include "coupler/cfd_setup.hpp"
 #include "coupler/comprehensive_setup.hpp"
+#include "coupler/coupled_run.hpp"
+#include "coupler/rotor_trim.hpp"
 #include "solvers/comprehensive/rotor_march.hpp"
 #include "solvers/lbm/actuator_disk_flow.hpp"
 #include "solvers/lbm/filtered_lifting_line.hpp"
+#include "trim/butterworth_filter.hpp"
 
 namespace rotorcouple::coupler {
 namespace {
@@ -34,7 +37,6 @@ std::string number(double v) {
 // filtered lifting-line state of its blades and the sums of the revolution in progress.
 struct MarchedRotor {
   std::string name;
-  std::unique_ptr<comprehensive::RotorModel> model;
   std::optional<comprehensive::RotorMarch> march;
   airloads::HubFrame frame;
   double omega_rad_s = 0.0;
@@ -72,11 +74,29 @@ struct MarchedRotor {
 
 // The case's rotor models, with the comprehensive tip loss off where the lines take none
 // (/cfd/lbm/actuator_line/tip_loss false).
-std::unique_ptr<comprehensive::RotorModel> march_model(const Case& c, std::size_t i) {
-  comprehensive::RotorModelInput input = rotor_model_input(c, i);
-  if (!c.cfd.lbm->line.tip_loss) input.tip_loss = airloads::TipLoss();
-  return std::make_unique<comprehensive::RotorModel>(input, comprehensive_settings(c));
+std::vector<comprehensive::RotorModel> march_models(const Case& c) {
+  std::vector<comprehensive::RotorModel> models;
+  for (std::size_t i = 0; i < c.rotors.size(); ++i) {
+    comprehensive::RotorModelInput input = rotor_model_input(c, i);
+    if (!c.cfd.lbm->line.tip_loss) input.tip_loss = airloads::TipLoss();
+    models.emplace_back(input, comprehensive_settings(c));
+  }
+  return models;
 }
+
+// The trim while time-marching: the case's rotor targets, filtered, and a Newton step on the
+// rotor controls with the comprehensive trim's Jacobian (d scaled residual / d unknown).
+struct MarchTrim {
+  std::vector<TrimTarget> targets;
+  std::vector<TrimUnknown> unknowns;
+  Eigen::MatrixXd jacobian;
+  Eigen::VectorXd x;  // the unknowns now (rad)
+  std::optional<trim::ResidualFilter> filter;
+  Eigen::VectorXd filtered, scaled_residual;
+  int revolutions_since_update = 0;
+  int updates = 0;
+  bool in_tolerance = false;
+};
 
 // The elements of every blade of `r` turned on by dpsi from where the march has them (the held
 // steps between exchanges turn the blades rigidly with the shaft), appended to `out`.
@@ -180,27 +200,76 @@ class TightRun {
     if (c_.coupling.mode != CouplingMode::tight)
       throw CaseError(c_.file.string(), "/coupling/mode", std::string(to_string(c_.coupling.mode)),
                       "\"tight\" for a tight coupling run");
-    if (c_.trim && !c_.trim->targets.empty())
-      throw CaseError(c_.file.string(), "/trim", "a trim block",
-                      "no trim with /coupling/mode \"tight\": a trim while time-marching is not "
-                      "built yet (run with --fixed-controls to march at the case's controls)");
+    if (c_.trim && !c_.trim->targets.empty()) check_trim(*c_.trim);
     if (options_.output_dir.empty())
       throw CaseError(c_.file.string(), "/output/dir", "\"\"", "an output directory for the run");
   }
 
-  // Each rotor's starting point: its periodic response at the case's controls with the
-  // comprehensive inflow model.
+  // What the trim while time-marching supports: rotor targets on rotor controls, square, with a
+  // Jacobian from the comprehensive trim (Newton or Broyden).
+  void check_trim(const TrimSettings& t) const {
+    const std::string file = c_.file.string();
+    if (t.vehicle || !t.mixing.empty() || t.objective != TrimObjective::residual)
+      throw CaseError(file, "/trim", "a vehicle, mixing or minimum-power trim",
+                      "rotor targets on rotor controls for a trim while time-marching");
+    if (t.solver != TrimSolver::newton && t.solver != TrimSolver::broyden)
+      throw CaseError(file, "/trim/solver", "not newton or broyden",
+                      "\"newton\" or \"broyden\" (the march's control updates use its Jacobian)");
+    for (std::size_t i = 0; i < t.targets.size(); ++i) {
+      const TrimQuantity q = t.targets[i].quantity;
+      if (q != TrimQuantity::thrust_coefficient && q != TrimQuantity::thrust &&
+          q != TrimQuantity::flap_cos && q != TrimQuantity::flap_sin)
+        throw CaseError(file, "/trim/targets/" + std::to_string(i) + "/quantity",
+                        "a hub-moment or vehicle target",
+                        "CT, thrust_N, flap_cos_deg or flap_sin_deg while time-marching");
+    }
+    for (std::size_t i = 0; i < t.unknowns.size(); ++i)
+      if (!is_rotor_control(t.unknowns[i].control))
+        throw CaseError(file, "/trim/unknowns/" + std::to_string(i) + "/control",
+                        "not a rotor control",
+                        "collective, cyclic_cos or cyclic_sin while time-marching");
+    if (t.targets.size() != t.unknowns.size())
+      throw CaseError(file, "/trim/targets", std::to_string(t.targets.size()) + " targets",
+                      "as many targets as unknowns (" + std::to_string(t.unknowns.size()) +
+                          ") while time-marching");
+  }
+
+  // Each rotor's starting point: its periodic response with the comprehensive inflow model, at
+  // the case's controls or trimmed by the comprehensive model to the case's targets.
   void build_rotors() {
     const double rho = c_.atmosphere.state.density_kg_m3;
+    models_ = march_models(c_);
+    std::vector<comprehensive::RotorSolution> starts;
+    std::vector<comprehensive::Controls> controls;
+    if (c_.trim && !c_.trim->targets.empty()) {
+      RotorTrimOutcome o = solve_rotor_trim(c_, models_);
+      if (!o.result.converged || !o.result.jacobian)
+        throw std::runtime_error("the comprehensive trim that starts the tight march did not "
+                                 "converge: " + o.result.reason);
+      MarchTrim t;
+      t.targets = c_.trim->targets;
+      t.unknowns = c_.trim->unknowns;
+      t.jacobian = *o.result.jacobian;
+      t.x = o.result.x;
+      result_.start_trim = trim_summary_json(o.result);
+      trim_ = std::move(t);
+      starts = std::move(o.rotors);
+      controls = std::move(o.controls);
+    } else {
+      for (std::size_t i = 0; i < c_.rotors.size(); ++i) {
+        starts.push_back(
+            models_[i].solve(rotor_controls(c_.rotors[i]), rotor_flight_condition(c_, i)));
+        controls.push_back(starts.back().controls);
+      }
+    }
     for (std::size_t i = 0; i < c_.rotors.size(); ++i) {
       const RotorDefinition& def = c_.rotors[i];
       MarchedRotor r;
       r.name = def.geometry.name;
-      r.model = march_model(c_, i);
       const comprehensive::FlightCondition flight = rotor_flight_condition(c_, i);
-      const comprehensive::RotorSolution start = r.model->solve(rotor_controls(def), flight);
+      const comprehensive::RotorSolution& start = starts[i];
       start_thrust_N_.push_back(start.thrust_N);
-      r.march.emplace(*r.model, start.controls, flight, start.periodic_state,
+      r.march.emplace(models_[i], controls[i], flight, start.periodic_state,
                       def.geometry.azimuth_phase_rad);
       r.frame = airloads::HubFrame::of(def.geometry);
       r.omega_rad_s = def.omega_rad_s;
@@ -323,9 +392,8 @@ class TightRun {
   }
 
   // A revolution is complete: its means, the periodicity measure.
-  double close_revolution(int revolution, double time_s, bool fresh) {
+  double close_revolution(int revolution, double time_s) {
     const auto window = static_cast<std::size_t>(settings_.average_revolutions);
-    const std::size_t skip = fresh ? 1 : 0;  // the ramp's revolution is not periodic
     double change = 0.0;
     TightRevolution rev;
     rev.revolution = revolution;
@@ -341,6 +409,10 @@ class TightRun {
       m.flap_mean_deg = tight_deg_per_rad * r.flap_sum / w;
       m.flap_cos_deg = tight_deg_per_rad * 2.0 * r.flap_cos_sum / w;
       m.flap_sin_deg = tight_deg_per_rad * 2.0 * r.flap_sin_sum / w;
+      const comprehensive::Controls& u = r.march->controls();
+      m.collective_deg = tight_deg_per_rad * u.collective_rad;
+      m.cyclic_cos_deg = tight_deg_per_rad * u.cyclic_cos_rad;
+      m.cyclic_sin_deg = tight_deg_per_rad * u.cyclic_sin_rad;
       r.revolutions.push_back(m);
       const double blades = static_cast<double>(r.blades());
       std::vector<double> dT(r.elements()), cl(r.elements()), cn(r.elements());
@@ -358,7 +430,7 @@ class TightRun {
       std::fill(r.cn_sum.begin(), r.cn_sum.end(), 0.0);
       rev.rotors.push_back(m);
       const std::size_t have = r.revolutions.size();
-      if (have < skip + 2 * window) {
+      if (have < first_comparable_ + 2 * window) {
         change = std::numeric_limits<double>::infinity();
         continue;
       }
@@ -385,6 +457,100 @@ class TightRun {
     return change;
   }
 
+  // The trim targets' quantities now (SI): thrust and CT of the last evaluate(), the
+  // multiblade first flap harmonics (2/N_b) sum_b beta_b (cos, sin) psi_b, whose N_b/rev and
+  // higher content the filter removes.
+  Eigen::VectorXd target_sample() const {
+    const MarchTrim& t = *trim_;
+    Eigen::VectorXd v(static_cast<Eigen::Index>(t.targets.size()));
+    for (std::size_t i = 0; i < t.targets.size(); ++i) {
+      const TrimTarget& target = t.targets[i];
+      const MarchedRotor& r = rotors_[*target.rotor];
+      double value = 0.0;
+      switch (target.quantity) {
+        case TrimQuantity::thrust_coefficient:
+          value = r.march->thrust_N() / r.force_unit_N;
+          break;
+        case TrimQuantity::thrust:
+          value = r.march->thrust_N();
+          break;
+        case TrimQuantity::flap_cos:
+        case TrimQuantity::flap_sin: {
+          const bool cosine = target.quantity == TrimQuantity::flap_cos;
+          for (const comprehensive::MarchBlade& b : r.march->blades())
+            value += b.angles.flap_rad *
+                     (cosine ? std::cos(b.azimuth_rad) : std::sin(b.azimuth_rad));
+          value *= 2.0 / r.blades();
+          break;
+        }
+        default:
+          break;  // check_trim admits no other quantity
+      }
+      v(static_cast<Eigen::Index>(i)) = value;
+    }
+    return v;
+  }
+
+  // At the end of a revolution: the filtered residual, and a control update every
+  // trim_interval_revolutions while it is out of tolerance (not in the ramp's revolution).
+  // Returns whether every filtered target holds (true without a trim).
+  bool update_trim(bool ramp_revolution) {
+    if (!trim_) return true;
+    MarchTrim& t = *trim_;
+    const auto n = static_cast<Eigen::Index>(t.targets.size());
+    t.scaled_residual.resize(n);
+    for (Eigen::Index i = 0; i < n; ++i) {
+      const TrimTarget& target = t.targets[static_cast<std::size_t>(i)];
+      t.scaled_residual(i) = (t.filtered(i) - target.value) / target.tolerance;
+    }
+    t.in_tolerance = t.scaled_residual.cwiseAbs().maxCoeff() <= 1.0;
+    if (ramp_revolution) {
+      // The loads of the ramp (from the impulsive start in still air) are no trim state: the
+      // filter starts again from the first sample after it, the interval counts from here.
+      t.filter->reset();
+      t.in_tolerance = false;
+      return false;
+    }
+    ++t.revolutions_since_update;
+    if (t.in_tolerance || t.revolutions_since_update < settings_.trim_interval_revolutions)
+      return t.in_tolerance;
+    // Newton: J dx = -r in scaled residuals; the step limited as the case's trim limits it.
+    Eigen::VectorXd dx =
+        -settings_.trim_relaxation * t.jacobian.colPivHouseholderQr().solve(t.scaled_residual);
+    const double largest = dx.cwiseAbs().maxCoeff();
+    if (c_.trim->max_step_rad > 0.0 && largest > c_.trim->max_step_rad)
+      dx *= c_.trim->max_step_rad / largest;
+    for (Eigen::Index j = 0; j < dx.size(); ++j) {
+      const TrimUnknown& u = t.unknowns[static_cast<std::size_t>(j)];
+      t.x(j) = std::clamp(t.x(j) + dx(j), u.min_rad, u.max_rad);
+    }
+    for (std::size_t i = 0; i < rotors_.size(); ++i) {
+      comprehensive::Controls u = rotors_[i].march->controls();
+      for (std::size_t j = 0; j < t.unknowns.size(); ++j) {
+        if (t.unknowns[j].rotor != i) continue;
+        const double x = t.x(static_cast<Eigen::Index>(j));
+        switch (t.unknowns[j].control) {
+          case TrimControl::collective:
+            u.collective_rad = x;
+            break;
+          case TrimControl::cyclic_cos:
+            u.cyclic_cos_rad = x;
+            break;
+          case TrimControl::cyclic_sin:
+            u.cyclic_sin_rad = x;
+            break;
+          default:
+            break;  // check_trim admits rotor controls only
+        }
+      }
+      rotors_[i].march->set_controls(u);
+    }
+    t.revolutions_since_update = 0;
+    ++t.updates;
+    first_comparable_ = rotors_.front().revolutions.size();
+    return false;
+  }
+
   void record_history_row(std::int64_t step, double time_s) {
     std::string row = std::to_string(step) + "," + number(time_s);
     for (const MarchedRotor& r : rotors_) {
@@ -409,6 +575,13 @@ class TightRun {
     result_.steps_per_revolution = steps_per_revolution;
     result_.time_step_s = dt;
     const bool fresh = flow_->time_step() == 0;
+    first_comparable_ = fresh ? 1 : 0;  // the ramp's revolution is not periodic
+    if (trim_) {
+      // The filter runs at the exchange rate; its cutoff in per rev of the fastest rotor.
+      trim_->filter.emplace(static_cast<Eigen::Index>(trim_->targets.size()),
+                            settings_.filter_cutoff_per_rev * omega_max / two_pi,
+                            1.0 / (k * dt));
+    }
     const std::int64_t max_steps =
         static_cast<std::int64_t>(settings_.max_revolutions) * steps_per_revolution;
     std::int64_t steps = 0, revolution_start = 0, next_row = 0;
@@ -420,6 +593,7 @@ class TightRun {
           fresh ? std::min(1.0, static_cast<double>(steps + 1) / static_cast<double>(steps_per_revolution))
                 : 1.0;
       exchange(ramp);
+      if (trim_) trim_->filtered = trim_->filter->filter(target_sample());
       const double time_s = static_cast<double>(steps) * dt;
       if (steps >= next_row) {
         record_history_row(steps, time_s);
@@ -445,13 +619,18 @@ class TightRun {
         flow_->check_divergence();
         ++revolution;
         revolution_start = steps;
-        const double change = close_revolution(revolution, static_cast<double>(steps) * dt, fresh);
+        double change = close_revolution(revolution, static_cast<double>(steps) * dt);
+        const bool trimmed = update_trim(fresh && revolution == 1);
+        if (trim_) result_.history.back().trim_residual = trim_->scaled_residual.cwiseAbs().maxCoeff();
+        if (trim_ && trim_->revolutions_since_update == 0)
+          change = std::numeric_limits<double>::infinity();  // controls just changed
+        result_.history.back().change = change;
         result_.revolutions = revolution;
         result_.steps = steps;
         write_outputs(false);
         if (observer_.revolution_done)
           observer_.revolution_done(result_.history.back(), settings_.max_revolutions);
-        if (change <= settings_.periodic_tolerance) {
+        if (change <= settings_.periodic_tolerance && trimmed) {
           result_.converged = true;
           break;
         }
@@ -465,11 +644,30 @@ class TightRun {
                                : 0.0;
     const std::string change =
         result_.history.empty() ? "none" : significant_text(result_.history.back().change, 3);
+    if (trim_) {
+      nlohmann::json j;
+      j["converged"] = trim_->in_tolerance;
+      j["updates"] = trim_->updates;
+      j["filter_cutoff_per_rev"] = settings_.filter_cutoff_per_rev;
+      j["targets"] = nlohmann::json::array();
+      for (std::size_t i = 0; i < trim_->targets.size(); ++i) {
+        const TrimTarget& target = trim_->targets[i];
+        j["targets"].push_back({{"rotor", c_.rotors[*target.rotor].geometry.name},
+                                {"value", target.value},
+                                {"tolerance", target.tolerance},
+                                {"filtered", trim_->filtered(static_cast<Eigen::Index>(i))}});
+      }
+      result_.trim = j;
+      result_.trimmed = trim_->in_tolerance;
+    }
     result_.stop_reason =
         (result_.converged ? "periodic after " : "not periodic after ") +
         std::to_string(result_.revolutions) + " revolutions (" +
         std::to_string(steps_per_revolution) + " steps each): change " + change + " (tolerance " +
         significant_text(settings_.periodic_tolerance, 3) + ")";
+    if (trim_)
+      result_.stop_reason += std::string(trim_->in_tolerance ? ", trimmed" : ", NOT trimmed") +
+                             " (" + std::to_string(trim_->updates) + " control updates)";
     rotor_summaries();
   }
 
@@ -525,19 +723,22 @@ class TightRun {
     airloads::write_text_file_atomically(history, text);
     result_.files.push_back(history);
 
-    text = "revolution,time_s,change";
+    text = "revolution,time_s,change,trim_residual";
     for (const MarchedRotor& r : rotors_)
       for (const char* q : {"thrust_N", "torque_Nm", "power_W", "CT", "CQ", "flap_mean_deg",
-                            "flap_cos_deg", "flap_sin_deg"})
+                            "flap_cos_deg", "flap_sin_deg", "collective_deg", "cyclic_cos_deg",
+                            "cyclic_sin_deg"})
         text += "," + r.name + "." + q;
     text += "\n";
     for (std::size_t n = 0; n < result_.history.size(); ++n) {
       const TightRevolution& rev = result_.history[n];
       text += std::to_string(rev.revolution) + "," + number(rev.time_s) + "," +
-              (std::isfinite(rev.change) ? number(rev.change) : std::string("inf"));
+              (std::isfinite(rev.change) ? number(rev.change) : std::string("inf")) + "," +
+              (std::isnan(rev.trim_residual) ? std::string("") : number(rev.trim_residual));
       for (const TightRotorRevolution& m : rev.rotors)
         for (double v : {m.thrust_N, m.torque_Nm, m.power_W, m.CT, m.CQ, m.flap_mean_deg,
-                         m.flap_cos_deg, m.flap_sin_deg})
+                         m.flap_cos_deg, m.flap_sin_deg, m.collective_deg, m.cyclic_cos_deg,
+                         m.cyclic_sin_deg})
           text += "," + number(v);
       text += "\n";
     }
@@ -576,6 +777,10 @@ class TightRun {
     j["seconds_per_revolution"] = result_.seconds_per_revolution;
     j["mlups"] = result_.mlups;
     j["rotors"] = result_.rotors;
+    if (trim_) {
+      j["trim"] = result_.trim;
+      j["start_trim"] = result_.start_trim;
+    }
     const std::filesystem::path summary = dir / "summary.json";
     airloads::write_text_file_atomically(summary, j.dump(2) + "\n");
     result_.files.push_back(summary);
@@ -585,6 +790,11 @@ class TightRun {
   const TightRunOptions& options_;
   const TightRunObserver& observer_;
   const TightCouplingSettings& settings_;
+  std::vector<comprehensive::RotorModel> models_;  // the marches hold on to them
+  std::optional<MarchTrim> trim_;
+  // The revolution from which the periodicity windows may start: after the ramp and after the
+  // last control update.
+  std::size_t first_comparable_ = 0;
   std::vector<MarchedRotor> rotors_;
   std::vector<double> start_thrust_N_;
   std::unique_ptr<lbm::ActuatorDiskFlow> flow_;

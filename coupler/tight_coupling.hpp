@@ -24,13 +24,20 @@
 // average_revolutions revolutions change less than periodic_tolerance from the average before
 // (converged), or at max_revolutions (not converged, never counted as converged).
 //
-// A trim while time-marching (a filtered-load Jacobian update of the controls, 001) is not built
-// yet: a case with a trim block is rejected; `rotorcouple run --fixed-controls` marches at the
-// case's controls.
+// Trim while time-marching (the case's /trim block, as 001 trims its UAV): the march starts from
+// the comprehensive model's trim; each exchange the target quantities (CT, thrust, the
+// multiblade first flap harmonics) pass a second-order Butterworth low-pass filter
+// (trim/butterworth_filter.hpp, cutoff filter_cutoff_per_rev); every trim_interval_revolutions
+// revolutions while a filtered target is outside its tolerance the rotor controls take a Newton
+// step with the comprehensive trim's Jacobian (scaled residuals, the case's bounds and step
+// limit), and the periodicity windows restart. Converged: periodic after the last update and
+// every filtered target within its tolerance. `rotorcouple run --fixed-controls` marches at the
+// case's controls instead.
 
 #include <cstdint>
 #include <filesystem>
 #include <functional>
+#include <limits>
 #include <nlohmann/json.hpp>
 #include <string>
 #include <string_view>
@@ -51,14 +58,21 @@ struct TightRotorRevolution {
   double flap_mean_deg = 0.0;
   double flap_cos_deg = 0.0;
   double flap_sin_deg = 0.0;
+  double collective_deg = 0.0;  // the controls during the revolution (at its end)
+  double cyclic_cos_deg = 0.0;
+  double cyclic_sin_deg = 0.0;
 };
 
 struct TightRevolution {
   int revolution = 0;  // 1, 2, ...
   double time_s = 0.0;  // at its end
   std::vector<TightRotorRevolution> rotors;
-  // The periodicity measure after this revolution (+inf until enough revolutions exist).
+  // The periodicity measure after this revolution (+inf until enough revolutions exist since
+  // the start and the last control update).
   double change = 0.0;
+  // Trim while time-marching: max |filtered target - value| / tolerance at its end (NaN: no
+  // trim).
+  double trim_residual = std::numeric_limits<double>::quiet_NaN();
 };
 
 struct TightRunOptions {
@@ -85,11 +99,17 @@ struct TightRunResult {
   // hover, thrust, power, flapping, controls) as `run --json` prints them.
   nlohmann::json rotors = nlohmann::json::array();
   std::string lattice_description;  // units, boundaries
+  // Trim while time-marching: whether the filtered targets hold at the end, and its summary
+  // (targets with their filtered values, control updates); the comprehensive trim it started
+  // from as `trim` prints it. Empty objects without a trim.
+  bool trimmed = false;
+  nlohmann::json trim = nlohmann::json::object();
+  nlohmann::json start_trim = nlohmann::json::object();
   std::vector<std::filesystem::path> files;  // written into output_dir/tight
 };
 
 // Runs the tight coupling of the case (Case::coupling.mode == tight, /cfd/solver "lbm" with
-// actuator lines, no trim block). Throws CaseError for a case it cannot run and lets the
+// actuator lines; a trim block as check_trim in tight_coupling.cpp admits). Throws CaseError for a case it cannot run and lets the
 // solvers' errors through; the outputs of every completed revolution stay on disk.
 TightRunResult run_tight(const Case& c, const TightRunOptions& options,
                          const TightRunObserver& observer = {});

@@ -73,6 +73,7 @@ TEST(TightCoupling, AgreesWithLooseCouplingOnTheCaradonnaTungHover) {
   const fs::path base = fs::temp_directory_path() / ("rotorcouple-tight-" + std::to_string(::getpid()));
 
   coupler::Case tight = coupler::load_case(examples / "caradonna-tung-tight.json");
+  tight.trim.reset();  // at the measured collective (run --fixed-controls)
   tight.cfd.lbm->cells_per_radius = 8;
   coupler::TightRunOptions tight_options;
   tight_options.output_dir = base / "tight";
@@ -118,6 +119,43 @@ TEST(TightCoupling, AgreesWithLooseCouplingOnTheCaradonnaTungHover) {
   ASSERT_EQ(b1.size(), static_cast<std::size_t>(t.steps));
   for (std::size_t k = b1.size() - static_cast<std::size_t>(t.steps_per_revolution); k < b1.size(); ++k)
     EXPECT_NEAR(b1[k], b2[k], 1e-3) << "step " << k;
+  fs::remove_all(base);
+}
+
+// The trim while time-marching (Butterworth-filtered CT, Newton updates with the comprehensive
+// trim's Jacobian) against the loose coupling's trim to the same measured CT = 0.00459, both at
+// 8 cells per radius: the same collective within 0.05 deg (the tight trim's tolerance, 1e-5 in
+// CT, is 0.2 % of it, i.e. about 0.015 deg of collective at dCT/dtheta ~ 0.036 per rad; the
+// loose trim's airload tolerance about as much). Measured: 7.348 deg tight (37 revolutions, 9
+// updates).
+TEST(TightCoupling, TrimWhileTimeMarchingMatchesTheLooseTrim) {
+  const fs::path base =
+      fs::temp_directory_path() / ("rotorcouple-tight-trim-" + std::to_string(::getpid()));
+  coupler::Case tight = coupler::load_case(examples / "caradonna-tung-tight.json");
+  ASSERT_TRUE(tight.trim.has_value());
+  tight.cfd.lbm->cells_per_radius = 8;
+  coupler::TightRunOptions tight_options;
+  tight_options.output_dir = base / "tight";
+  const coupler::TightRunResult t = coupler::run_tight(tight, tight_options);
+  ASSERT_TRUE(t.converged) << t.stop_reason;
+  ASSERT_TRUE(t.trimmed);
+  const double filtered_CT = t.trim["targets"][0]["filtered"].get<double>();
+  EXPECT_NEAR(filtered_CT, 0.00459, 1e-5);
+  const double tight_deg = t.rotors.at(0)["collective_deg"].get<double>();
+
+  coupler::Case loose = coupler::load_case(examples / "caradonna-tung-8deg.json");
+  loose.cfd.lbm->cells_per_radius = 8;
+  const std::unique_ptr<adapters::CfdAdapter> cfd = coupler::make_cfd_adapter(loose);
+  coupler::CoupledRunOptions loose_options;
+  loose_options.output_dir = base / "loose";
+  loose_options.write_plots = false;
+  loose_options.run_gnuplot = false;
+  const coupler::CoupledRunResult l = coupler::run_coupled(loose, *cfd, loose_options);
+  ASSERT_TRUE(l.converged) << l.stop_reason;
+  const double loose_deg = l.history.back().rotors.at(0).collective_rad * 180.0 / M_PI;
+  std::printf("trimmed collective: tight %.3f deg (%d revolutions), loose %.3f deg (%d cycles)\n",
+              tight_deg, t.revolutions, loose_deg, l.cycles);
+  EXPECT_NEAR(tight_deg, loose_deg, 0.05);
   fs::remove_all(base);
 }
 
