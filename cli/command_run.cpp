@@ -246,9 +246,8 @@ int run_tight(const coupler::Case& c, const std::filesystem::path& output_dir, b
     out << j.dump(2) << "\n";
   } else {
     out << "case " << c.name << ": tight coupling with the lattice's actuator lines"
-        << (r.trim.empty() ? ", fixed controls (no trim)" : ", trimmed while time-marching")
-        << ": " << (r.converged ? "converged" : "NOT converged") << " (" << r.stop_reason
-        << ")\n"
+        << (r.trim.empty() ? ", fixed controls (no trim)" : ", trimmed while time-marching") << ": "
+        << (r.converged ? "converged" : "NOT converged") << " (" << r.stop_reason << ")\n"
         << r.lattice_description << "\n\n";
     for (const auto& rotor : r.rotors) {
       out << "rotor " << rotor["name"].get<std::string>() << ": CT "

@@ -1329,12 +1329,12 @@ CouplingSettings read_coupling(std::optional<JsonObjectReader> in) {
     ts.history_interval_steps = static_cast<int>(
         t->optional_integer("history_interval_steps", 1, IntegerRange::closed(1, 100000),
                             "lattice steps between rows of the time history"));
-    ts.trim_interval_revolutions = static_cast<int>(t->optional_integer(
-        "trim_interval_revolutions", 3, IntegerRange::closed(1, 1000),
-        "revolutions between control updates of the trim while time-marching"));
-    ts.filter_cutoff_per_rev = t->optional_number(
-        "filter_cutoff_per_rev", 0.25, Range::open(0.0, 10.0), "per rev",
-        "cutoff of the Butterworth low-pass filter on the trim targets");
+    ts.trim_interval_revolutions = static_cast<int>(
+        t->optional_integer("trim_interval_revolutions", 3, IntegerRange::closed(1, 1000),
+                            "revolutions between control updates of the trim while time-marching"));
+    ts.filter_cutoff_per_rev =
+        t->optional_number("filter_cutoff_per_rev", 0.25, Range::open(0.0, 10.0), "per rev",
+                           "cutoff of the Butterworth low-pass filter on the trim targets");
     ts.trim_relaxation = t->optional_number("trim_relaxation", 1.0, Range::open_closed(0.0, 1.0),
                                             "-", "fraction of the Newton step taken per update");
     t->finish();
@@ -1375,7 +1375,8 @@ void check_consistency(const Case& c, JsonObjectReader& root) {
   if (external && c.cfd.solver == CfdSolver::none)
     root.fail("cfd", "a CFD solver other than \"none\" (the external inflow comes from it)");
   if (c.coupling.mode == CouplingMode::tight &&
-      (c.cfd.solver != CfdSolver::lbm || !c.cfd.lbm || c.cfd.lbm->rotor_model != LbmRotorModel::actuator_line))
+      (c.cfd.solver != CfdSolver::lbm || !c.cfd.lbm ||
+       c.cfd.lbm->rotor_model != LbmRotorModel::actuator_line))
     root.fail("coupling",
               "coupling mode \"delta-airloads\" or \"inflow\", or /cfd/solver \"lbm\" with "
               "/cfd/lbm/rotor_model \"actuator-line\" (tight coupling marches the blades with "

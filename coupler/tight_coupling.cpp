@@ -40,7 +40,7 @@ struct MarchedRotor {
   std::optional<comprehensive::RotorMarch> march;
   airloads::HubFrame frame;
   double omega_rad_s = 0.0;
-  double force_unit_N = 0.0;   // rho A (Omega R)^2
+  double force_unit_N = 0.0;    // rho A (Omega R)^2
   double moment_unit_Nm = 0.0;  // ... x R
   // Filtered lifting-line correction (lbm/filtered_lifting_line.hpp): element centres and
   // boundaries along the span, optimal cores; per blade the circulation of the last exchange,
@@ -107,7 +107,8 @@ void append_elements(const MarchedRotor& r, double dpsi, std::vector<lbm::LineEl
       const comprehensive::SectionMotion& m = e.motion;
       // The chord from the leading edge to the trailing edge: the forward axis turned up by the
       // pitch, reversed.
-      const Eigen::Vector3d leading = std::cos(e.pitch_rad) * m.forward + std::sin(e.pitch_rad) * m.normal;
+      const Eigen::Vector3d leading =
+          std::cos(e.pitch_rad) * m.forward + std::sin(e.pitch_rad) * m.normal;
       lbm::LineElement le;
       le.position_m = r.frame.origin_m + r.to_case(m.position_m, psi);
       le.span_axis = r.to_case(m.span, psi).normalized();
@@ -165,8 +166,8 @@ double trend_over(const std::vector<TightRotorRevolution>& revs, std::size_t fir
   return sxx > 0.0 ? std::abs(sxy / sxx) * n : 0.0;
 }
 
-std::vector<double> sectional_mean(const std::vector<std::vector<double>>& revs,
-                                   std::size_t first, std::size_t count) {
+std::vector<double> sectional_mean(const std::vector<std::vector<double>>& revs, std::size_t first,
+                                   std::size_t count) {
   std::vector<double> m(revs[first].size(), 0.0);
   for (std::size_t q = first; q < first + count; ++q)
     for (std::size_t e = 0; e < m.size(); ++e)
@@ -187,10 +188,11 @@ class TightRun {
     march();
     result_.wall_time_s =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-    result_.seconds_per_revolution =
-        result_.steps > 0 ? result_.wall_time_s * static_cast<double>(result_.steps_per_revolution) /
-                                static_cast<double>(result_.steps)
-                          : 0.0;
+    result_.seconds_per_revolution = result_.steps > 0
+                                         ? result_.wall_time_s *
+                                               static_cast<double>(result_.steps_per_revolution) /
+                                               static_cast<double>(result_.steps)
+                                         : 0.0;
     write_outputs(true);
     return result_;
   }
@@ -244,8 +246,10 @@ class TightRun {
     if (c_.trim && !c_.trim->targets.empty()) {
       RotorTrimOutcome o = solve_rotor_trim(c_, models_);
       if (!o.result.converged || !o.result.jacobian)
-        throw std::runtime_error("the comprehensive trim that starts the tight march did not "
-                                 "converge: " + o.result.reason);
+        throw std::runtime_error(
+            "the comprehensive trim that starts the tight march did not "
+            "converge: " +
+            o.result.reason);
       MarchTrim t;
       t.targets = c_.trim->targets;
       t.unknowns = c_.trim->unknowns;
@@ -277,7 +281,8 @@ class TightRun {
       r.force_unit_N = rho * def.geometry.disk_area_m2() * tip * tip;
       r.moment_unit_Nm = r.force_unit_N * def.geometry.radius_m;
       const auto& first = r.march->blades().front().elements;
-      r.boundary_m.push_back(first.front().r_R * def.geometry.radius_m - 0.5 * first.front().width_m);
+      r.boundary_m.push_back(first.front().r_R * def.geometry.radius_m -
+                             0.5 * first.front().width_m);
       for (const comprehensive::MarchElement& e : first) {
         r.station_m.push_back(e.r_R * def.geometry.radius_m);
         r.boundary_m.push_back(r.boundary_m.back() + e.width_m);
@@ -314,10 +319,10 @@ class TightRun {
       text += "\nwarning: " + w;
     result_.lattice_description = text;
     const lbm::ActuatorLineSettings& ls = flow_->settings().line;
-    les_core_m_ = flow_->units().dx_m() *
-                  (ls.kernel.type == lbm::ProjectionKernelType::anisotropic_gaussian
-                       ? std::sqrt(ls.kernel.chord_width * ls.kernel.thickness_width)
-                       : ls.kernel.width);
+    les_core_m_ =
+        flow_->units().dx_m() * (ls.kernel.type == lbm::ProjectionKernelType::anisotropic_gaussian
+                                     ? std::sqrt(ls.kernel.chord_width * ls.kernel.thickness_width)
+                                     : ls.kernel.width);
   }
 
   // Step 1 of the scheme for every rotor: the air at the elements, corrected, into each march.
@@ -335,7 +340,8 @@ class TightRun {
           const std::vector<double> target = lbm::filtered_lifting_line_correction(
               r.station_m, r.boundary_m, r.circulation_m2_s[b], r.optimal_width_m, les_core_m_);
           for (std::size_t e = 0; e < target.size(); ++e)
-            r.correction_m_s[b][e] += ls.correction_relaxation * (target[e] - r.correction_m_s[b][e]);
+            r.correction_m_s[b][e] +=
+                ls.correction_relaxation * (target[e] - r.correction_m_s[b][e]);
         }
       }
       air_.clear();
@@ -382,11 +388,12 @@ class TightRun {
           const double q = 0.5 * rho * el.speed_m_s * el.speed_m_s * el.chord_m;
           r.cl_sum[e] += steps * (q > 0.0 ? el.lift_N_per_m / q : 0.0);
           // Normal to the chord, up: the forward axis turned up by the pitch, turned by 90 deg.
-          const Eigen::Vector3d chord_normal =
-              std::cos(el.pitch_rad) * el.motion.normal - std::sin(el.pitch_rad) * el.motion.forward;
+          const Eigen::Vector3d chord_normal = std::cos(el.pitch_rad) * el.motion.normal -
+                                               std::sin(el.pitch_rad) * el.motion.forward;
           const double speed = r.omega_rad_s * el.motion.position_m.norm();
           const double q_rot = 0.5 * rho * speed * speed * el.chord_m;
-          r.cn_sum[e] += steps * (q_rot > 0.0 ? el.load.force_N_per_m.dot(chord_normal) / q_rot : 0.0);
+          r.cn_sum[e] +=
+              steps * (q_rot > 0.0 ? el.load.force_N_per_m.dot(chord_normal) / q_rot : 0.0);
         }
     }
   }
@@ -478,8 +485,8 @@ class TightRun {
         case TrimQuantity::flap_sin: {
           const bool cosine = target.quantity == TrimQuantity::flap_cos;
           for (const comprehensive::MarchBlade& b : r.march->blades())
-            value += b.angles.flap_rad *
-                     (cosine ? std::cos(b.azimuth_rad) : std::sin(b.azimuth_rad));
+            value +=
+                b.angles.flap_rad * (cosine ? std::cos(b.azimuth_rad) : std::sin(b.azimuth_rad));
           value *= 2.0 / r.blades();
           break;
         }
@@ -579,8 +586,7 @@ class TightRun {
     if (trim_) {
       // The filter runs at the exchange rate; its cutoff in per rev of the fastest rotor.
       trim_->filter.emplace(static_cast<Eigen::Index>(trim_->targets.size()),
-                            settings_.filter_cutoff_per_rev * omega_max / two_pi,
-                            1.0 / (k * dt));
+                            settings_.filter_cutoff_per_rev * omega_max / two_pi, 1.0 / (k * dt));
     }
     const std::int64_t max_steps =
         static_cast<std::int64_t>(settings_.max_revolutions) * steps_per_revolution;
@@ -589,9 +595,9 @@ class TightRun {
     const auto wall_start = std::chrono::steady_clock::now();
     std::vector<Eigen::Vector3d> forces;
     while (steps < max_steps) {
-      const double ramp =
-          fresh ? std::min(1.0, static_cast<double>(steps + 1) / static_cast<double>(steps_per_revolution))
-                : 1.0;
+      const double ramp = fresh ? std::min(1.0, static_cast<double>(steps + 1) /
+                                                    static_cast<double>(steps_per_revolution))
+                                : 1.0;
       exchange(ramp);
       if (trim_) trim_->filtered = trim_->filter->filter(target_sample());
       const double time_s = static_cast<double>(steps) * dt;
@@ -621,7 +627,8 @@ class TightRun {
         revolution_start = steps;
         double change = close_revolution(revolution, static_cast<double>(steps) * dt);
         const bool trimmed = update_trim(fresh && revolution == 1);
-        if (trim_) result_.history.back().trim_residual = trim_->scaled_residual.cwiseAbs().maxCoeff();
+        if (trim_)
+          result_.history.back().trim_residual = trim_->scaled_residual.cwiseAbs().maxCoeff();
         if (trim_ && trim_->revolutions_since_update == 0)
           change = std::numeric_limits<double>::infinity();  // controls just changed
         result_.history.back().change = change;
@@ -660,11 +667,10 @@ class TightRun {
       result_.trim = j;
       result_.trimmed = trim_->in_tolerance;
     }
-    result_.stop_reason =
-        (result_.converged ? "periodic after " : "not periodic after ") +
-        std::to_string(result_.revolutions) + " revolutions (" +
-        std::to_string(steps_per_revolution) + " steps each): change " + change + " (tolerance " +
-        significant_text(settings_.periodic_tolerance, 3) + ")";
+    result_.stop_reason = (result_.converged ? "periodic after " : "not periodic after ") +
+                          std::to_string(result_.revolutions) + " revolutions (" +
+                          std::to_string(steps_per_revolution) + " steps each): change " + change +
+                          " (tolerance " + significant_text(settings_.periodic_tolerance, 3) + ")";
     if (trim_)
       result_.stop_reason += std::string(trim_->in_tolerance ? ", trimmed" : ", NOT trimmed") +
                              " (" + std::to_string(trim_->updates) + " control updates)";
@@ -678,8 +684,7 @@ class TightRun {
       if (r.revolutions.empty()) continue;
       const std::size_t use = std::min<std::size_t>(
           r.revolutions.size(), static_cast<std::size_t>(settings_.average_revolutions));
-      const TightRotorRevolution m =
-          mean_of(r.revolutions, r.revolutions.size() - use, use);
+      const TightRotorRevolution m = mean_of(r.revolutions, r.revolutions.size() - use, use);
       nlohmann::json j;
       j["name"] = r.name;
       j["CT"] = m.CT;
@@ -725,9 +730,9 @@ class TightRun {
 
     text = "revolution,time_s,change,trim_residual";
     for (const MarchedRotor& r : rotors_)
-      for (const char* q : {"thrust_N", "torque_Nm", "power_W", "CT", "CQ", "flap_mean_deg",
-                            "flap_cos_deg", "flap_sin_deg", "collective_deg", "cyclic_cos_deg",
-                            "cyclic_sin_deg"})
+      for (const char* q :
+           {"thrust_N", "torque_Nm", "power_W", "CT", "CQ", "flap_mean_deg", "flap_cos_deg",
+            "flap_sin_deg", "collective_deg", "cyclic_cos_deg", "cyclic_sin_deg"})
         text += "," + r.name + "." + q;
     text += "\n";
     for (std::size_t n = 0; n < result_.history.size(); ++n) {
@@ -736,9 +741,9 @@ class TightRun {
               (std::isfinite(rev.change) ? number(rev.change) : std::string("inf")) + "," +
               (std::isnan(rev.trim_residual) ? std::string("") : number(rev.trim_residual));
       for (const TightRotorRevolution& m : rev.rotors)
-        for (double v : {m.thrust_N, m.torque_Nm, m.power_W, m.CT, m.CQ, m.flap_mean_deg,
-                         m.flap_cos_deg, m.flap_sin_deg, m.collective_deg, m.cyclic_cos_deg,
-                         m.cyclic_sin_deg})
+        for (double v :
+             {m.thrust_N, m.torque_Nm, m.power_W, m.CT, m.CQ, m.flap_mean_deg, m.flap_cos_deg,
+              m.flap_sin_deg, m.collective_deg, m.cyclic_cos_deg, m.cyclic_sin_deg})
           text += "," + number(v);
       text += "\n";
     }
@@ -752,13 +757,14 @@ class TightRun {
       if (r.thrust_per_m.empty()) continue;
       const std::size_t use = std::min<std::size_t>(
           r.thrust_per_m.size(), static_cast<std::size_t>(settings_.average_revolutions));
-      const std::vector<double> dT = sectional_mean(r.thrust_per_m, r.thrust_per_m.size() - use, use);
+      const std::vector<double> dT =
+          sectional_mean(r.thrust_per_m, r.thrust_per_m.size() - use, use);
       const std::vector<double> cl = sectional_mean(r.cl, r.cl.size() - use, use);
       const std::vector<double> cn = sectional_mean(r.cn, r.cn.size() - use, use);
       const auto& elements = r.march->blades().front().elements;
       for (std::size_t e = 0; e < r.elements(); ++e)
-        text += r.name + "," + number(elements[e].r_R) + "," + number(dT[e]) + "," +
-                number(cl[e]) + "," + number(cn[e]) + "\n";
+        text += r.name + "," + number(elements[e].r_R) + "," + number(dT[e]) + "," + number(cl[e]) +
+                "," + number(cn[e]) + "\n";
     }
     const std::filesystem::path sectional = dir / "sectional_loads.csv";
     airloads::write_text_file_atomically(sectional, text);

@@ -64,7 +64,7 @@ struct TightRotorRevolution {
 };
 
 struct TightRevolution {
-  int revolution = 0;  // 1, 2, ...
+  int revolution = 0;   // 1, 2, ...
   double time_s = 0.0;  // at its end
   std::vector<TightRotorRevolution> rotors;
   // The periodicity measure after this revolution (+inf until enough revolutions exist since
@@ -109,8 +109,9 @@ struct TightRunResult {
 };
 
 // Runs the tight coupling of the case (Case::coupling.mode == tight, /cfd/solver "lbm" with
-// actuator lines; a trim block as check_trim in tight_coupling.cpp admits). Throws CaseError for a case it cannot run and lets the
-// solvers' errors through; the outputs of every completed revolution stay on disk.
+// actuator lines; a trim block as check_trim in tight_coupling.cpp admits). Throws CaseError for a
+// case it cannot run and lets the solvers' errors through; the outputs of every completed
+// revolution stay on disk.
 TightRunResult run_tight(const Case& c, const TightRunOptions& options,
                          const TightRunObserver& observer = {});
 

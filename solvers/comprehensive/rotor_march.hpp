@@ -43,8 +43,8 @@ struct MarchElement {
   // theta: controls at the blade's azimuth + built-in twist + the motion's pitch increment; the
   // section's chord is turned by it from the forward axis towards the normal (leading edge up).
   double pitch_rad = 0.0;
-  double lift_N_per_m = 0.0;     // L' normal to the relative wind (with the tip loss)
-  double speed_m_s = 0.0;        // |relative wind| in the section plane, sqrt(U_T^2 + U_P^2)
+  double lift_N_per_m = 0.0;      // L' normal to the relative wind (with the tip loss)
+  double speed_m_s = 0.0;         // |relative wind| in the section plane, sqrt(U_T^2 + U_P^2)
   double inflow_angle_rad = 0.0;  // phi = atan2(U_P, U_T)
 };
 

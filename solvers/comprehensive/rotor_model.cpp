@@ -243,9 +243,7 @@ struct RotorModel::Impl {
   double rotation_sign = 1.0;  // +1 counter-clockwise, -1 clockwise (mirrors hub y)
 };
 
-namespace {
-
-}  // namespace
+namespace {}  // namespace
 
 namespace detail {
 // What RotorMarch needs of a PeriodicSolver (the solver's class stays in this file's anonymous
@@ -1174,7 +1172,7 @@ class PeriodicSolver final : public detail::MarchEngine {
   const Eigen::Vector3d* given_air_ = nullptr;  // RotorMarch: the air at the elements
   std::vector<double> given_azimuths_;          // ... given at these blade azimuths
   std::vector<Eigen::Vector3d> rotated_air_;    // ... seen from one blade now
-  std::vector<double> forcing_store_;  // blade 1's forcing at each step (symmetric march)
+  std::vector<double> forcing_store_;           // blade 1's forcing at each step (symmetric march)
   std::unique_ptr<InflowModel> inflow_;
   ElementDeltaTable delta_;
   std::vector<SectionMotion> motion_;
@@ -1394,8 +1392,9 @@ void RotorMarch::advance(double dt_s) {
   m.time_s += dt_s;
   const std::span<const double> y = m.solver->march_state();
   if (!std::all_of(y.begin(), y.end(), [](double v) { return std::isfinite(v); }))
-    throw ComprehensiveSolveError("the blade motion of the time-domain march is not finite at t = " +
-                                  significant_text(m.time_s, 6) + " s");
+    throw ComprehensiveSolveError(
+        "the blade motion of the time-domain march is not finite at t = " +
+        significant_text(m.time_s, 6) + " s");
   m.evaluated = false;
   m.update_motion();
 }

@@ -202,7 +202,7 @@ struct DiskFlowSettings {
 // One blade element of an actuator line whose motion and loads come from outside the flow (the
 // comprehensive model in a tight coupling: coupler/tight_coupling.hpp), case frame.
 struct LineElement {
-  Eigen::Vector3d position_m = Eigen::Vector3d::Zero();  // the force point (quarter chord)
+  Eigen::Vector3d position_m = Eigen::Vector3d::Zero();       // the force point (quarter chord)
   Eigen::Vector3d chord_axis = Eigen::Vector3d::UnitX();      // unit, leading to trailing edge
   Eigen::Vector3d thickness_axis = Eigen::Vector3d::UnitZ();  // unit, span x chord
   Eigen::Vector3d span_axis = Eigen::Vector3d::UnitY();       // unit, root to tip

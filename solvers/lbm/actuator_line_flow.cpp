@@ -466,8 +466,7 @@ std::vector<Eigen::Vector3d> ActuatorDiskFlow::sample_line_elements(
     p.force = Vec3{};
   }
   const Solver& solver = lattice_->level(0);
-  const int threads =
-      solver.config().threads > 0 ? solver.config().threads : omp_get_max_threads();
+  const int threads = solver.config().threads > 0 ? solver.config().threads : omp_get_max_threads();
   rebuild_kernel_stencil(line_points_, settings_.line.kernel, solver.grid().size(), line_stencil_,
                          threads);
   const std::vector<Vec3> u =
@@ -482,7 +481,8 @@ std::vector<Eigen::Vector3d> ActuatorDiskFlow::sample_line_elements(
 void ActuatorDiskFlow::step_line_elements(std::span<const Eigen::Vector3d> force_on_blade_N) {
   if (force_on_blade_N.size() != line_points_.size() ||
       line_stencil_.points() != line_points_.size())
-    throw LbmInputError("", "step_line_elements", std::to_string(force_on_blade_N.size()) + " forces",
+    throw LbmInputError("", "step_line_elements",
+                        std::to_string(force_on_blade_N.size()) + " forces",
                         std::to_string(line_points_.size()) +
                             " (one per element of the last sample_line_elements)");
   for (std::size_t n = 0; n < line_points_.size(); ++n)

@@ -122,9 +122,8 @@ TEST(RotorMarch, RejectsWrongAirAndAdvanceWithoutLoads) {
   EXPECT_EQ(march.blade_count(), rotor.blades);
   EXPECT_THROW(march.advance(1e-3), std::logic_error);
   EXPECT_THROW(march.evaluate(std::vector<Eigen::Vector3d>(3)), ComprehensiveInputError);
-  std::vector<Eigen::Vector3d> air(static_cast<std::size_t>(rotor.blades) *
-                                       march.elements_per_blade(),
-                                   Eigen::Vector3d::Zero());
+  std::vector<Eigen::Vector3d> air(
+      static_cast<std::size_t>(rotor.blades) * march.elements_per_blade(), Eigen::Vector3d::Zero());
   air[5].z() = std::nan("");
   EXPECT_THROW(march.evaluate(air), ComprehensiveInputError);
   RotorState wrong = s.periodic_state;

@@ -690,8 +690,8 @@ std::map<std::string, DocumentedKey> documented_keys() {
 
 TEST(CaseDocumentation, EveryKeyReadIsDocumentedAsTheCodeReadsIt) {
   KeyCatalogue catalogue;
-  for (const auto& path :
-       {caradonna_tung, uh60a, full_case, inflow_case, relative_case, actuator_line_case, tight_case})
+  for (const auto& path : {caradonna_tung, uh60a, full_case, inflow_case, relative_case,
+                           actuator_line_case, tight_case})
     load_case(path, &catalogue);
   EXPECT_TRUE(catalogue.conflicts().empty())
       << "a key is read with different type/unit/default/range in different places: "
@@ -735,11 +735,10 @@ TEST(CaseLoading, TightCouplingKeys) {
   disk_case["cfd"]["lbm"].erase("actuator_line");
   const CaseError disk = case_error(disk_case.dump(), tight_case);
   EXPECT_EQ(disk.location(), "/coupling") << disk.what();
-  const CaseError block =
-      case_error(modified(actuator_line_case, "/coupling/tight", json::object()), actuator_line_case);
+  const CaseError block = case_error(
+      modified(actuator_line_case, "/coupling/tight", json::object()), actuator_line_case);
   EXPECT_EQ(block.location(), "/coupling/tight") << block.what();
-  const CaseError interval = case_error(
-      modified(tight_case, "/coupling/tight/exchange_interval_steps", 0), tight_case);
+  const CaseError interval =
+      case_error(modified(tight_case, "/coupling/tight/exchange_interval_steps", 0), tight_case);
   EXPECT_EQ(interval.location(), "/coupling/tight/exchange_interval_steps") << interval.what();
 }
-

@@ -148,11 +148,10 @@ TEST(ActuatorLineFlow, DrivenLinesGiveTheFluidExactlyTheirForces) {
   std::vector<LineElement> elements(2);
   for (std::size_t n = 0; n < elements.size(); ++n) {
     LineElement& e = elements[n];
-    e.position_m = Eigen::Vector3d(0.5 + 0.1 * static_cast<double>(n), 0.03, 0.0) +
-                   flow.origin_m() +
-                   flow.units().dx_m() * Eigen::Vector3d(flow.grid_size()[0] / 2.0,
-                                                         flow.grid_size()[1] / 2.0,
-                                                         flow.grid_size()[2] / 2.0);
+    e.position_m =
+        Eigen::Vector3d(0.5 + 0.1 * static_cast<double>(n), 0.03, 0.0) + flow.origin_m() +
+        flow.units().dx_m() * Eigen::Vector3d(flow.grid_size()[0] / 2.0, flow.grid_size()[1] / 2.0,
+                                              flow.grid_size()[2] / 2.0);
     e.span_axis = Eigen::Vector3d::UnitX();
     e.chord_axis = -Eigen::Vector3d::UnitY();
     e.thickness_axis = e.span_axis.cross(e.chord_axis);
@@ -176,8 +175,7 @@ TEST(ActuatorLineFlow, DrivenLinesGiveTheFluidExactlyTheirForces) {
     const double given = -flow.units().cell_force_to_lattice(on_blade[0](static_cast<int>(a)) +
                                                              on_blade[1](static_cast<int>(a)));
     // The sum over all cells rounds at about 1e-16 per cell.
-    EXPECT_NEAR(after[a] - before[a], given,
-                1e-15 * static_cast<double>(flow.grid_size().cells()))
+    EXPECT_NEAR(after[a] - before[a], given, 1e-15 * static_cast<double>(flow.grid_size().cells()))
         << a;
   }
   EXPECT_THROW(flow.step_line_elements(std::vector<Eigen::Vector3d>(3)), LbmInputError);

@@ -70,7 +70,8 @@ double interpolate(const std::vector<double>& x, const std::vector<double>& y, d
 }
 
 TEST(TightCoupling, AgreesWithLooseCouplingOnTheCaradonnaTungHover) {
-  const fs::path base = fs::temp_directory_path() / ("rotorcouple-tight-" + std::to_string(::getpid()));
+  const fs::path base =
+      fs::temp_directory_path() / ("rotorcouple-tight-" + std::to_string(::getpid()));
 
   coupler::Case tight = coupler::load_case(examples / "caradonna-tung-tight.json");
   tight.trim.reset();  // at the measured collective (run --fixed-controls)
@@ -117,7 +118,8 @@ TEST(TightCoupling, AgreesWithLooseCouplingOnTheCaradonnaTungHover) {
   const std::vector<double>& b1 = history.at("main.blade_1.flap_deg");
   const std::vector<double>& b2 = history.at("main.blade_2.flap_deg");
   ASSERT_EQ(b1.size(), static_cast<std::size_t>(t.steps));
-  for (std::size_t k = b1.size() - static_cast<std::size_t>(t.steps_per_revolution); k < b1.size(); ++k)
+  for (std::size_t k = b1.size() - static_cast<std::size_t>(t.steps_per_revolution); k < b1.size();
+       ++k)
     EXPECT_NEAR(b1[k], b2[k], 1e-3) << "step " << k;
   fs::remove_all(base);
 }
