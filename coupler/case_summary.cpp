@@ -136,6 +136,16 @@ std::string describe_trim(const Case& c) {
 
 std::string describe_coupling(const Case& c) {
   if (c.cfd.solver == CfdSolver::none) return "none (no CFD)";
+  if (c.coupling.mode == CouplingMode::tight) {
+    const TightCouplingSettings& t = c.coupling.tight;
+    return "tight (blades marched with the lattice), exchange every " +
+           std::to_string(t.exchange_interval_steps) + " step(s), at most " +
+           std::to_string(t.max_revolutions) + " revolutions" +
+           (c.trim && !c.trim->targets.empty()
+                ? ", trimmed while marching (update every " +
+                      std::to_string(t.trim_interval_revolutions) + " revolutions)"
+                : std::string());
+  }
   return std::string(to_string(c.coupling.mode)) + ", at most " +
          std::to_string(c.coupling.max_cycles) + " cycles, acceleration " +
          std::string(to_string(c.coupling.acceleration.method));

@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <boost/process/search_path.hpp>
 #include <filesystem>
 #include <nlohmann/json.hpp>
@@ -154,3 +155,46 @@ TEST(CliRun, OutputMovesTheFileAdaptersExchangeFolder) {
 }
 
 }  // namespace
+
+// /coupling/mode "tight": the march's JSON contract, exit 1 at the revolution limit with the
+// outputs of every revolution in DIR/tight, --resume refused as bad input. The tight example on a
+// tiny lattice (6 cells per radius, a 3 x 3 x 4 R box) for two revolutions: not periodic by
+// construction.
+TEST(CliRun, TightCouplingMarchesRevolutionsAndWritesItsOutputs) {
+  const fs::path dir = scratch("cli-run", "tight");
+  auto j = nlohmann::json::parse(rotorcouple::airloads::read_text_file(
+      source_dir() / "examples/actuator-line/caradonna-tung-tight.json"));
+  j["rotors"][0]["airfoils"]["naca0012"] = (source_dir() / "examples/data/naca0012.c81").string();
+  j["comprehensive"]["radial_elements"] = 12;
+  j["cfd"]["lbm"]["cells_per_radius"] = 6;
+  j["cfd"]["lbm"]["domain_R"] = {3.0, 3.0, 4.0};
+  j["coupling"]["tight"]["max_revolutions"] = 2;
+  j["coupling"]["tight"]["history_interval_steps"] = 10;
+  j["output"] = {{"dir", (dir / "out").string()}};
+  const fs::path case_path = dir / "case.json";
+  rotorcouple::airloads::write_text_file_atomically(case_path, j.dump(2));
+
+  const CliRun r = run_cli({"run", case_path.string(), "--json"});
+  ASSERT_EQ(r.status, rotorcouple::cli::exit_not_converged) << r.err << r.out;
+  const auto out = nlohmann::json::parse(r.out);
+  EXPECT_EQ(out.at("coupling_mode").get<std::string>(), "tight");
+  EXPECT_FALSE(out.at("converged").get<bool>());
+  EXPECT_EQ(out.at("revolutions").get<int>(), 2);
+  EXPECT_TRUE(out.contains("trim"));  // the example trims while marching
+  for (const char* key : {"CT", "CQ", "FM", "thrust_N", "power_W", "collective_deg"})
+    EXPECT_TRUE(out.at("rotors").at(0).contains(key)) << key;
+  EXPECT_GT(out.at("seconds_per_revolution").get<double>(), 0.0);
+  for (const char* file :
+       {"time_history.csv", "revolutions.csv", "sectional_loads.csv", "summary.json"})
+    EXPECT_TRUE(fs::exists(dir / "out" / "tight" / file)) << file;
+  // A row every 10 steps of the two revolutions, and the header.
+  const std::string history =
+      rotorcouple::airloads::read_text_file(dir / "out" / "tight" / "time_history.csv");
+  const auto rows = std::count(history.begin(), history.end(), '\n');
+  EXPECT_EQ(rows, 1 + (out.at("steps").get<long>() + 9) / 10);
+
+  const CliRun resume = run_cli({"run", case_path.string(), "--resume"});
+  EXPECT_EQ(resume.status, rotorcouple::cli::exit_bad_input) << resume.err;
+  EXPECT_NE(resume.err.find("/coupling/mode"), std::string::npos) << resume.err;
+  fs::remove_all(dir);
+}

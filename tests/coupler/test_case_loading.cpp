@@ -258,7 +258,7 @@ TEST(CaseLoading, DefaultsApplyWhenSectionsAreLeftOut) {
   EXPECT_DOUBLE_EQ(c.flight.speed_m_s, 0.0);
   EXPECT_EQ(c.rotors[0].tip_loss.model(), rotorcouple::airloads::TipLossModel::none);
   EXPECT_EQ(c.comprehensive.azimuth_steps, 72);
-  EXPECT_FALSE(c.trim.has_value());
+  ASSERT_TRUE(c.trim.has_value());    // trimmed while time-marching
   ASSERT_TRUE(c.cfd.fv.has_value());  // defaults for the selected solver
   EXPECT_EQ(c.cfd.fv->cells_per_radius, 16);
   EXPECT_FALSE(c.cfd.lbm.has_value());
@@ -728,7 +728,7 @@ TEST(CaseLoading, TightCouplingKeys) {
   EXPECT_EQ(c.coupling.tight.average_revolutions, 4);
   EXPECT_EQ(c.coupling.tight.max_revolutions, 60);
   EXPECT_DOUBLE_EQ(c.coupling.tight.periodic_tolerance, 2e-3);
-  EXPECT_FALSE(c.trim.has_value());
+  ASSERT_TRUE(c.trim.has_value());  // trimmed while time-marching
   const CaseError cycles = case_error(modified(tight_case, "/coupling/max_cycles", 5), tight_case);
   EXPECT_EQ(cycles.location(), "/coupling/max_cycles") << cycles.what();
   json disk_case = json::parse(modified(tight_case, "/cfd/lbm/rotor_model", "disk"));
