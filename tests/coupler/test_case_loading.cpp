@@ -258,7 +258,7 @@ TEST(CaseLoading, DefaultsApplyWhenSectionsAreLeftOut) {
   EXPECT_DOUBLE_EQ(c.flight.speed_m_s, 0.0);
   EXPECT_EQ(c.rotors[0].tip_loss.model(), rotorcouple::airloads::TipLossModel::none);
   EXPECT_EQ(c.comprehensive.azimuth_steps, 72);
-  ASSERT_TRUE(c.trim.has_value());    // trimmed while time-marching
+  EXPECT_FALSE(c.trim.has_value());
   ASSERT_TRUE(c.cfd.fv.has_value());  // defaults for the selected solver
   EXPECT_EQ(c.cfd.fv->cells_per_radius, 16);
   EXPECT_FALSE(c.cfd.lbm.has_value());
