@@ -11,8 +11,8 @@
 // With /coupling/mode "tight" there are no cycles: the blade dynamics are marched in time with
 // the lattice's actuator lines (coupler/tight_coupling.hpp), trimmed while time-marching if the
 // case has a trim block (and not --fixed-controls); one log line per revolution; DIR/tight holds
-// time_history.csv, revolutions.csv, sectional_loads.csv and summary.json. Not restartable yet
-// (--resume is an error).
+// time_history.csv, revolutions.csv, sectional_loads.csv, summary.json and restart/ (written
+// after every revolution; --resume continues from it exactly).
 #include <unistd.h>
 
 #include <chrono>
@@ -203,9 +203,12 @@ class RunProgress {
 // /coupling/mode "tight": the blades marched with the lattice's actuator lines
 // (coupler/tight_coupling.hpp). One log line per revolution; outputs in DIR/tight.
 int run_tight(const coupler::Case& c, const std::filesystem::path& output_dir, bool json,
-              bool fixed_controls, std::ostream& out, std::ostream& err) {
+              bool fixed_controls, bool resume, std::string case_text, std::ostream& out,
+              std::ostream& err) {
   coupler::TightRunOptions options;
   options.output_dir = output_dir;
+  options.resume = resume;
+  options.case_text = std::move(case_text);
   coupler::TightRunObserver observer;
   observer.revolution_done = [&err](const coupler::TightRevolution& rev, int max_revolutions) {
     err << "revolution " << rev.revolution << "/" << max_revolutions << "  t "
@@ -219,7 +222,14 @@ int run_tight(const coupler::Case& c, const std::filesystem::path& output_dir, b
           << printf_text("%.3f", rev.rotors.front().collective_deg) << " deg)";
     err << "\n";
   };
-  const coupler::TightRunResult r = coupler::run_tight(c, options, observer);
+  coupler::TightRunResult r;
+  try {
+    r = coupler::run_tight(c, options, observer);
+  } catch (...) {
+    err << "rotorcouple run: the state of the last completed revolution is in "
+        << (output_dir / "tight" / "restart").string() << " (continue with --resume)\n";
+    throw;
+  }
   nlohmann::json j;
   j["case"] = c.name;
   j["coupling_mode"] = "tight";
@@ -239,6 +249,8 @@ int run_tight(const coupler::Case& c, const std::filesystem::path& output_dir, b
   j["mlups"] = r.mlups;
   j["rotors"] = r.rotors;
   j["output_dir"] = output_dir.string();
+  j["resumed"] = r.resumed;
+  if (r.resumed) j["resumed_at_revolution"] = r.resumed_at_revolution;
   j["files"] = nlohmann::json::array();
   for (const auto& f : r.files)
     j["files"].push_back(f.string());
@@ -275,13 +287,14 @@ int run_run(const Arguments& args, std::ostream& out, std::ostream& err) {
   const bool fixed_controls = args.flag("fixed-controls");
   if (fixed_controls) c.trim.reset();
   if (c.coupling.mode == coupler::CouplingMode::tight) {
-    if (args.flag("resume"))
-      throw coupler::CaseError(c.file.string(), "/coupling/mode", "\"tight\" with --resume",
-                               "a loose mode for --resume (a tight run is not restartable yet: "
-                               "run it again from the start)");
     const std::filesystem::path dir =
         args.option("output") ? std::filesystem::absolute(*args.option("output")) : c.output.dir;
-    return run_tight(c, dir, args.flag("json"), fixed_controls, out, err);
+    // As for the loose run: a restart of the trimmed run is another run than one at fixed
+    // controls, the hash says which.
+    std::string case_text = airloads::read_text_file(case_path);
+    if (fixed_controls) case_text += "\n[rotorcouple run --fixed-controls]\n";
+    return run_tight(c, dir, args.flag("json"), fixed_controls, args.flag("resume"),
+                     std::move(case_text), out, err);
   }
   coupler::CoupledRunOptions options;
   options.output_dir =

@@ -15,6 +15,7 @@
 #include "coupler/cfd_setup.hpp"
 #include "coupler/comprehensive_setup.hpp"
 #include "coupler/coupled_run.hpp"
+#include "coupler/restart_state.hpp"
 #include "coupler/rotor_trim.hpp"
 #include "solvers/comprehensive/rotor_march.hpp"
 #include "solvers/lbm/actuator_disk_flow.hpp"
@@ -175,6 +176,84 @@ std::vector<double> sectional_mean(const std::vector<std::vector<double>>& revs,
   return m;
 }
 
+// ---- restart file helpers -------------------------------------------------------------------
+// Doubles go into JSON at round-trip precision (nlohmann writes 17 significant digits), so a
+// restored state is bit-identical; the non-finite values a measure can take are null.
+
+nlohmann::json finite_or_null(double v) {
+  return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr);
+}
+double number_or(const nlohmann::json& j, double fallback) {
+  return j.is_null() ? fallback : j.get<double>();
+}
+
+nlohmann::json revolution_json(const TightRotorRevolution& m) {
+  return {m.thrust_N,
+          m.torque_Nm,
+          m.power_W,
+          m.CT,
+          m.CQ,
+          m.flap_mean_deg,
+          m.flap_cos_deg,
+          m.flap_sin_deg,
+          m.collective_deg,
+          m.cyclic_cos_deg,
+          m.cyclic_sin_deg};
+}
+TightRotorRevolution revolution_of(const nlohmann::json& j) {
+  TightRotorRevolution m;
+  double* fields[] = {&m.thrust_N,
+                      &m.torque_Nm,
+                      &m.power_W,
+                      &m.CT,
+                      &m.CQ,
+                      &m.flap_mean_deg,
+                      &m.flap_cos_deg,
+                      &m.flap_sin_deg,
+                      &m.collective_deg,
+                      &m.cyclic_cos_deg,
+                      &m.cyclic_sin_deg};
+  for (std::size_t i = 0; i < std::size(fields); ++i)
+    *fields[i] = j.at(i).get<double>();
+  return m;
+}
+
+nlohmann::json vectors_json(const std::vector<std::vector<Eigen::Vector3d>>& v) {
+  nlohmann::json out = nlohmann::json::array();
+  for (const auto& row : v) {
+    nlohmann::json r = nlohmann::json::array();
+    for (const Eigen::Vector3d& x : row)
+      r.push_back({x.x(), x.y(), x.z()});
+    out.push_back(r);
+  }
+  return out;
+}
+std::vector<std::vector<Eigen::Vector3d>> vectors_of(const nlohmann::json& j) {
+  std::vector<std::vector<Eigen::Vector3d>> out;
+  for (const auto& row : j) {
+    auto& r = out.emplace_back();
+    for (const auto& x : row)
+      r.emplace_back(x.at(0).get<double>(), x.at(1).get<double>(), x.at(2).get<double>());
+  }
+  return out;
+}
+
+nlohmann::json state_json(const comprehensive::RotorState& s) {
+  return {{"coordinates", s.coordinates},
+          {"coordinate_rates", s.coordinate_rates},
+          {"inflow_states", s.inflow_states}};
+}
+comprehensive::RotorState state_of(const nlohmann::json& j) {
+  comprehensive::RotorState s;
+  s.coordinates = j.at("coordinates").get<std::vector<double>>();
+  s.coordinate_rates = j.at("coordinate_rates").get<std::vector<double>>();
+  s.inflow_states = j.at("inflow_states").get<std::vector<double>>();
+  return s;
+}
+
+constexpr const char* restart_format = "rotorcouple tight coupling restart";
+constexpr int restart_version = 1;
+
 class TightRun {
  public:
   TightRun(const Case& c, const TightRunOptions& options, const TightRunObserver& observer)
@@ -183,15 +262,22 @@ class TightRun {
   TightRunResult run() {
     const auto start = std::chrono::steady_clock::now();
     check_case();
-    build_rotors();
-    build_flow();
+    hash_ = case_hash(options_.case_text.empty() ? airloads::read_text_file(c_.file)
+                                                 : options_.case_text);
+    if (options_.resume) {
+      resume();
+    } else {
+      std::filesystem::remove_all(restart_path());
+      build_rotors();
+      build_flow();
+    }
     march();
     result_.wall_time_s =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-    result_.seconds_per_revolution = result_.steps > 0
+    result_.seconds_per_revolution = steps_this_run_ > 0
                                          ? result_.wall_time_s *
                                                static_cast<double>(result_.steps_per_revolution) /
-                                               static_cast<double>(result_.steps)
+                                               static_cast<double>(steps_this_run_)
                                          : 0.0;
     write_outputs(true);
     return result_;
@@ -239,7 +325,6 @@ class TightRun {
   // Each rotor's starting point: its periodic response with the comprehensive inflow model, at
   // the case's controls or trimmed by the comprehensive model to the case's targets.
   void build_rotors() {
-    const double rho = c_.atmosphere.state.density_kg_m3;
     models_ = march_models(c_);
     std::vector<comprehensive::RotorSolution> starts;
     std::vector<comprehensive::Controls> controls;
@@ -267,36 +352,42 @@ class TightRun {
       }
     }
     for (std::size_t i = 0; i < c_.rotors.size(); ++i) {
-      const RotorDefinition& def = c_.rotors[i];
-      MarchedRotor r;
-      r.name = def.geometry.name;
-      const comprehensive::FlightCondition flight = rotor_flight_condition(c_, i);
-      const comprehensive::RotorSolution& start = starts[i];
-      start_thrust_N_.push_back(start.thrust_N);
-      r.march.emplace(models_[i], controls[i], flight, start.periodic_state,
-                      def.geometry.azimuth_phase_rad);
-      r.frame = airloads::HubFrame::of(def.geometry);
-      r.omega_rad_s = def.omega_rad_s;
-      const double tip = def.tip_speed_m_s();
-      r.force_unit_N = rho * def.geometry.disk_area_m2() * tip * tip;
-      r.moment_unit_Nm = r.force_unit_N * def.geometry.radius_m;
-      const auto& first = r.march->blades().front().elements;
-      r.boundary_m.push_back(first.front().r_R * def.geometry.radius_m -
-                             0.5 * first.front().width_m);
-      for (const comprehensive::MarchElement& e : first) {
-        r.station_m.push_back(e.r_R * def.geometry.radius_m);
-        r.boundary_m.push_back(r.boundary_m.back() + e.width_m);
-        r.optimal_width_m.push_back(c_.cfd.lbm->line.optimal_core_chords * e.chord_m);
-      }
-      const std::size_t n = r.elements(), nb = static_cast<std::size_t>(r.blades());
-      r.circulation_m2_s.assign(nb, std::vector<double>(n, 0.0));
-      r.correction_m_s.assign(nb, std::vector<double>(n, 0.0));
-      r.lift_axis.assign(nb, std::vector<Eigen::Vector3d>(n, Eigen::Vector3d::UnitZ()));
-      r.thrust_per_m_sum.assign(n, 0.0);
-      r.cl_sum.assign(n, 0.0);
-      r.cn_sum.assign(n, 0.0);
-      rotors_.push_back(std::move(r));
+      start_thrust_N_.push_back(starts[i].thrust_N);
+      start_states_.push_back(starts[i].periodic_state);
+      rotors_.push_back(make_rotor(i, controls[i], start_states_.back()));
     }
+  }
+
+  // Rotor i's march from `start` (a periodic state of its model) at `controls`, with zero
+  // lifting-line correction and no revolutions yet.
+  MarchedRotor make_rotor(std::size_t i, const comprehensive::Controls& controls,
+                          const comprehensive::RotorState& start) const {
+    const double rho = c_.atmosphere.state.density_kg_m3;
+    const RotorDefinition& def = c_.rotors[i];
+    MarchedRotor r;
+    r.name = def.geometry.name;
+    r.march.emplace(models_[i], controls, rotor_flight_condition(c_, i), start,
+                    def.geometry.azimuth_phase_rad);
+    r.frame = airloads::HubFrame::of(def.geometry);
+    r.omega_rad_s = def.omega_rad_s;
+    const double tip = def.tip_speed_m_s();
+    r.force_unit_N = rho * def.geometry.disk_area_m2() * tip * tip;
+    r.moment_unit_Nm = r.force_unit_N * def.geometry.radius_m;
+    const auto& first = r.march->blades().front().elements;
+    r.boundary_m.push_back(first.front().r_R * def.geometry.radius_m - 0.5 * first.front().width_m);
+    for (const comprehensive::MarchElement& e : first) {
+      r.station_m.push_back(e.r_R * def.geometry.radius_m);
+      r.boundary_m.push_back(r.boundary_m.back() + e.width_m);
+      r.optimal_width_m.push_back(c_.cfd.lbm->line.optimal_core_chords * e.chord_m);
+    }
+    const std::size_t n = r.elements(), nb = static_cast<std::size_t>(r.blades());
+    r.circulation_m2_s.assign(nb, std::vector<double>(n, 0.0));
+    r.correction_m_s.assign(nb, std::vector<double>(n, 0.0));
+    r.lift_axis.assign(nb, std::vector<Eigen::Vector3d>(n, Eigen::Vector3d::UnitZ()));
+    r.thrust_per_m_sum.assign(n, 0.0);
+    r.cl_sum.assign(n, 0.0);
+    r.cn_sum.assign(n, 0.0);
+    return r;
   }
 
   void build_flow() {
@@ -558,6 +649,247 @@ class TightRun {
     return false;
   }
 
+  std::filesystem::path restart_path() const { return options_.output_dir / "tight" / "restart"; }
+
+  // DIR/tight/restart after a completed revolution: the lattice file and state.json, written
+  // into restart.tmp and swapped in by renames, so a failure at any moment leaves the previous
+  // revolution's restart (or this one's) whole.
+  void save_restart() {
+    namespace fs = std::filesystem;
+    const fs::path dir = restart_path();
+    const fs::path tmp = dir.string() + ".tmp", old = dir.string() + ".old";
+    fs::remove_all(tmp);
+    fs::create_directories(tmp);
+    flow_->save_restart(tmp / "lattice.rclbm");
+    nlohmann::json j;
+    j["format"] = restart_format;
+    j["version"] = restart_version;
+    j["case_hash"] = hash_;
+    j["case_file"] = c_.file.string();
+    j["lattice_time_step"] = flow_->time_step();
+    j["steps"] = steps_;
+    j["revolution"] = revolution_;
+    j["revolution_start"] = revolution_start_;
+    j["next_row"] = next_row_;
+    j["first_comparable"] = first_comparable_;
+    j["fresh"] = fresh_;
+    j["finished"] = finished_;
+    j["converged"] = result_.converged;
+    j["start_thrust_N"] = start_thrust_N_;
+    j["rotors"] = nlohmann::json::array();
+    for (std::size_t i = 0; i < rotors_.size(); ++i) {
+      const MarchedRotor& r = rotors_[i];
+      const comprehensive::Controls& u = r.march->controls();
+      const comprehensive::RotorState now = r.march->state();
+      nlohmann::json revs = nlohmann::json::array();
+      for (const TightRotorRevolution& m : r.revolutions)
+        revs.push_back(revolution_json(m));
+      j["rotors"].push_back(
+          {{"start", state_json(start_states_[i])},
+           {"coordinates", now.coordinates},
+           {"coordinate_rates", now.coordinate_rates},
+           {"time_s", r.march->time_s()},
+           {"controls_rad", {u.collective_rad, u.cyclic_cos_rad, u.cyclic_sin_rad}},
+           {"circulation_m2_s", r.circulation_m2_s},
+           {"correction_m_s", r.correction_m_s},
+           {"lift_axis", vectors_json(r.lift_axis)},
+           {"revolutions", revs},
+           {"thrust_per_m", r.thrust_per_m},
+           {"cl", r.cl},
+           {"cn", r.cn}});
+    }
+    j["history"] = nlohmann::json::array();
+    for (const TightRevolution& rev : result_.history) {
+      nlohmann::json rotors = nlohmann::json::array();
+      for (const TightRotorRevolution& m : rev.rotors)
+        rotors.push_back(revolution_json(m));
+      j["history"].push_back({{"revolution", rev.revolution},
+                              {"time_s", rev.time_s},
+                              {"change", finite_or_null(rev.change)},
+                              {"trim_residual", finite_or_null(rev.trim_residual)},
+                              {"rotors", rotors}});
+    }
+    j["history_rows"] = history_rows_;
+    // The last step's elements and forces: the resumed lattice gets them set again.
+    nlohmann::json last = nlohmann::json::array();
+    for (std::size_t n = 0; n < elements_.size(); ++n) {
+      const lbm::LineElement& e = elements_[n];
+      const Eigen::Vector3d& f = last_forces_[n];
+      last.push_back({e.position_m.x(), e.position_m.y(), e.position_m.z(), e.chord_axis.x(),
+                      e.chord_axis.y(), e.chord_axis.z(), e.thickness_axis.x(),
+                      e.thickness_axis.y(), e.thickness_axis.z(), e.span_axis.x(), e.span_axis.y(),
+                      e.span_axis.z(), e.span_width_m, e.chord_m, f.x(), f.y(), f.z()});
+    }
+    j["last_step_elements"] = last;
+    if (trim_) {
+      const MarchTrim& t = *trim_;
+      nlohmann::json jac = nlohmann::json::array();
+      for (Eigen::Index row = 0; row < t.jacobian.rows(); ++row) {
+        std::vector<double> values(static_cast<std::size_t>(t.jacobian.cols()));
+        for (Eigen::Index col = 0; col < t.jacobian.cols(); ++col)
+          values[static_cast<std::size_t>(col)] = t.jacobian(row, col);
+        jac.push_back(values);
+      }
+      auto vec = [](const Eigen::VectorXd& v) { return std::vector<double>(v.begin(), v.end()); };
+      j["trim"] = {{"x", vec(t.x)},
+                   {"jacobian", jac},
+                   {"filter_primed", t.filter->primed()},
+                   {"filter_state", t.filter->state()},
+                   {"filtered", vec(t.filtered)},
+                   {"scaled_residual", vec(t.scaled_residual)},
+                   {"revolutions_since_update", t.revolutions_since_update},
+                   {"updates", t.updates},
+                   {"in_tolerance", t.in_tolerance},
+                   {"start_trim", result_.start_trim}};
+    }
+    airloads::write_text_file_atomically(tmp / "state.json", j.dump() + "\n");
+    fs::remove_all(old);
+    if (fs::exists(dir)) fs::rename(dir, old);
+    fs::rename(tmp, dir);
+    fs::remove_all(old);
+  }
+
+  // The state of save_restart back, the flow rebuilt as it was and its lattice file loaded.
+  void resume() {
+    const std::filesystem::path file = restart_path() / "state.json";
+    if (!std::filesystem::exists(file))
+      throw RestartError(file.string(), "", "no restart",
+                         "a restart written by a tight run of this case (run it without --resume "
+                         "first)");
+    nlohmann::json j;
+    try {
+      j = nlohmann::json::parse(airloads::read_text_file(file));
+    } catch (const nlohmann::json::exception& e) {
+      throw RestartError(file.string(), "", e.what(), "the JSON written by a tight run");
+    }
+    if (j.value("format", std::string()) != restart_format ||
+        j.value("version", 0) != restart_version)
+      throw RestartError(
+          file.string(), "/format", j.value("format", std::string("?")),
+          std::string(restart_format) + " version " + std::to_string(restart_version));
+    if (j.at("case_hash").get<std::string>() != hash_)
+      throw RestartError(file.string(), "/case_hash", j.at("case_hash").get<std::string>(),
+                         "the hash of " + c_.file.string() +
+                             " (the restart was written by another case or another version of it)");
+    try {
+      restore(j);
+    } catch (const nlohmann::json::exception& e) {
+      throw RestartError(file.string(), "", e.what(), "the JSON written by a tight run");
+    }
+  }
+
+  void restore(const nlohmann::json& j) {
+    models_ = march_models(c_);
+    start_thrust_N_ = j.at("start_thrust_N").get<std::vector<double>>();
+    const nlohmann::json& rotors = j.at("rotors");
+    if (rotors.size() != c_.rotors.size())
+      throw RestartError(restart_path().string(), "/rotors", std::to_string(rotors.size()),
+                         std::to_string(c_.rotors.size()) + " rotors");
+    for (std::size_t i = 0; i < c_.rotors.size(); ++i) {
+      const nlohmann::json& jr = rotors.at(i);
+      const std::vector<double> u = jr.at("controls_rad").get<std::vector<double>>();
+      comprehensive::Controls controls;
+      controls.collective_rad = u.at(0);
+      controls.cyclic_cos_rad = u.at(1);
+      controls.cyclic_sin_rad = u.at(2);
+      start_states_.push_back(state_of(jr.at("start")));
+      MarchedRotor r = make_rotor(i, controls, start_states_.back());
+      comprehensive::RotorState now;
+      now.coordinates = jr.at("coordinates").get<std::vector<double>>();
+      now.coordinate_rates = jr.at("coordinate_rates").get<std::vector<double>>();
+      r.march->restore(now, jr.at("time_s").get<double>());
+      r.circulation_m2_s = jr.at("circulation_m2_s").get<std::vector<std::vector<double>>>();
+      r.correction_m_s = jr.at("correction_m_s").get<std::vector<std::vector<double>>>();
+      r.lift_axis = vectors_of(jr.at("lift_axis"));
+      for (const auto& m : jr.at("revolutions"))
+        r.revolutions.push_back(revolution_of(m));
+      r.thrust_per_m = jr.at("thrust_per_m").get<std::vector<std::vector<double>>>();
+      r.cl = jr.at("cl").get<std::vector<std::vector<double>>>();
+      r.cn = jr.at("cn").get<std::vector<std::vector<double>>>();
+      rotors_.push_back(std::move(r));
+    }
+    build_flow();
+    flow_->load_restart(restart_path() / "lattice.rclbm");
+    for (const auto& v : j.at("last_step_elements")) {
+      const std::vector<double> x = v.get<std::vector<double>>();
+      lbm::LineElement e;
+      e.position_m = Eigen::Vector3d(x.at(0), x.at(1), x.at(2));
+      e.chord_axis = Eigen::Vector3d(x.at(3), x.at(4), x.at(5));
+      e.thickness_axis = Eigen::Vector3d(x.at(6), x.at(7), x.at(8));
+      e.span_axis = Eigen::Vector3d(x.at(9), x.at(10), x.at(11));
+      e.span_width_m = x.at(12);
+      e.chord_m = x.at(13);
+      elements_.push_back(e);
+      last_forces_.emplace_back(x.at(14), x.at(15), x.at(16));
+    }
+    if (!elements_.empty()) {
+      (void)flow_->sample_line_elements(elements_);
+      flow_->set_line_element_forces(last_forces_);
+    }
+    if (flow_->time_step() != j.at("lattice_time_step").get<std::int64_t>())
+      throw RestartError((restart_path() / "lattice.rclbm").string(), "time step",
+                         std::to_string(flow_->time_step()),
+                         std::to_string(j.at("lattice_time_step").get<std::int64_t>()) +
+                             " (the state.json beside it)");
+    steps_ = j.at("steps").get<std::int64_t>();
+    revolution_ = j.at("revolution").get<int>();
+    revolution_start_ = j.at("revolution_start").get<std::int64_t>();
+    next_row_ = j.at("next_row").get<std::int64_t>();
+    first_comparable_ = j.at("first_comparable").get<std::size_t>();
+    fresh_ = j.at("fresh").get<bool>();
+    finished_ = j.at("finished").get<bool>();
+    result_.converged = j.at("converged").get<bool>();
+    for (const auto& h : j.at("history")) {
+      TightRevolution rev;
+      rev.revolution = h.at("revolution").get<int>();
+      rev.time_s = h.at("time_s").get<double>();
+      rev.change = number_or(h.at("change"), std::numeric_limits<double>::infinity());
+      rev.trim_residual =
+          number_or(h.at("trim_residual"), std::numeric_limits<double>::quiet_NaN());
+      for (const auto& m : h.at("rotors"))
+        rev.rotors.push_back(revolution_of(m));
+      result_.history.push_back(rev);
+    }
+    history_rows_ = j.at("history_rows").get<std::vector<std::string>>();
+    if (c_.trim && !c_.trim->targets.empty()) {
+      const nlohmann::json& jt = j.at("trim");
+      MarchTrim t;
+      t.targets = c_.trim->targets;
+      t.unknowns = c_.trim->unknowns;
+      const auto jac = jt.at("jacobian").get<std::vector<std::vector<double>>>();
+      t.jacobian.resize(static_cast<Eigen::Index>(jac.size()),
+                        static_cast<Eigen::Index>(jac.empty() ? 0 : jac.front().size()));
+      for (std::size_t row = 0; row < jac.size(); ++row)
+        for (std::size_t col = 0; col < jac[row].size(); ++col)
+          t.jacobian(static_cast<Eigen::Index>(row), static_cast<Eigen::Index>(col)) =
+              jac[row][col];
+      auto vec = [](const nlohmann::json& v) {
+        const std::vector<double> x = v.get<std::vector<double>>();
+        return Eigen::VectorXd(
+            Eigen::Map<const Eigen::VectorXd>(x.data(), static_cast<Eigen::Index>(x.size())));
+      };
+      t.x = vec(jt.at("x"));
+      t.filtered = vec(jt.at("filtered"));
+      t.scaled_residual = vec(jt.at("scaled_residual"));
+      t.revolutions_since_update = jt.at("revolutions_since_update").get<int>();
+      t.updates = jt.at("updates").get<int>();
+      t.in_tolerance = jt.at("in_tolerance").get<bool>();
+      result_.start_trim = jt.at("start_trim");
+      trim_ = std::move(t);
+      double omega_max = 0.0;
+      for (const MarchedRotor& r : rotors_)
+        omega_max = std::max(omega_max, r.omega_rad_s);
+      make_filter(omega_max, flow_->time_step_s());
+      trim_->filter->set_state(jt.at("filter_primed").get<bool>(),
+                               jt.at("filter_state").get<std::vector<std::array<double, 2>>>());
+    }
+    resumed_ = true;
+    result_.resumed = true;
+    result_.resumed_at_revolution = revolution_;
+    result_.revolutions = revolution_;
+    result_.steps = steps_;
+  }
+
   void record_history_row(std::int64_t step, double time_s) {
     std::string row = std::to_string(step) + "," + number(time_s);
     for (const MarchedRotor& r : rotors_) {
@@ -571,6 +903,13 @@ class TightRun {
     history_rows_.push_back(std::move(row));
   }
 
+  void make_filter(double omega_max, double dt) {
+    // The filter runs at the exchange rate; its cutoff in per rev of the fastest rotor.
+    trim_->filter.emplace(static_cast<Eigen::Index>(trim_->targets.size()),
+                          settings_.filter_cutoff_per_rev * omega_max / two_pi,
+                          1.0 / (settings_.exchange_interval_steps * dt));
+  }
+
   void march() {
     const double dt = flow_->time_step_s();
     const int k = settings_.exchange_interval_steps;
@@ -581,20 +920,21 @@ class TightRun {
         static_cast<std::int64_t>(std::ceil(two_pi / (omega_max * dt)));
     result_.steps_per_revolution = steps_per_revolution;
     result_.time_step_s = dt;
-    const bool fresh = flow_->time_step() == 0;
-    first_comparable_ = fresh ? 1 : 0;  // the ramp's revolution is not periodic
-    if (trim_) {
-      // The filter runs at the exchange rate; its cutoff in per rev of the fastest rotor.
-      trim_->filter.emplace(static_cast<Eigen::Index>(trim_->targets.size()),
-                            settings_.filter_cutoff_per_rev * omega_max / two_pi, 1.0 / (k * dt));
+    if (!resumed_) {
+      fresh_ = flow_->time_step() == 0;
+      first_comparable_ = fresh_ ? 1 : 0;  // the ramp's revolution is not periodic
+      if (trim_) make_filter(omega_max, dt);
     }
+    const bool fresh = fresh_;
     const std::int64_t max_steps =
         static_cast<std::int64_t>(settings_.max_revolutions) * steps_per_revolution;
-    std::int64_t steps = 0, revolution_start = 0, next_row = 0;
-    int revolution = 0;
+    std::int64_t& steps = steps_;
+    std::int64_t& revolution_start = revolution_start_;
+    std::int64_t& next_row = next_row_;
+    int& revolution = revolution_;
+    const std::int64_t first_step = steps;
     const auto wall_start = std::chrono::steady_clock::now();
-    std::vector<Eigen::Vector3d> forces;
-    while (steps < max_steps) {
+    while (!finished_ && steps < max_steps) {
       const double ramp = fresh ? std::min(1.0, static_cast<double>(steps + 1) /
                                                     static_cast<double>(steps_per_revolution))
                                 : 1.0;
@@ -613,10 +953,10 @@ class TightRun {
             append_elements(r, r.omega_rad_s * dt * j, elements_);
           (void)flow_->sample_line_elements(elements_);
         }
-        forces.clear();
+        last_forces_.clear();
         for (const MarchedRotor& r : rotors_)
-          append_forces(r, r.omega_rad_s * dt * j, ramp, forces);
-        flow_->step_line_elements(forces);
+          append_forces(r, r.omega_rad_s * dt * j, ramp, last_forces_);
+        flow_->step_line_elements(last_forces_);
       }
       for (MarchedRotor& r : rotors_)
         r.march->advance(k * dt);
@@ -634,20 +974,20 @@ class TightRun {
         result_.history.back().change = change;
         result_.revolutions = revolution;
         result_.steps = steps;
+        result_.converged = change <= settings_.periodic_tolerance && trimmed;
+        finished_ = result_.converged || steps >= max_steps;
         write_outputs(false);
+        save_restart();  // before the observer: a failure there leaves this revolution resumable
         if (observer_.revolution_done)
           observer_.revolution_done(result_.history.back(), settings_.max_revolutions);
-        if (change <= settings_.periodic_tolerance && trimmed) {
-          result_.converged = true;
-          break;
-        }
       }
     }
     result_.steps = steps;
+    steps_this_run_ = steps - first_step;
     const double wall =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
     result_.mlups = wall > 0.0 ? flow_->lattice().cell_updates_per_step() *
-                                     static_cast<double>(steps) / wall / 1e6
+                                     static_cast<double>(steps_this_run_) / wall / 1e6
                                : 0.0;
     const std::string change =
         result_.history.empty() ? "none" : significant_text(result_.history.back().change, 3);
@@ -805,7 +1145,14 @@ class TightRun {
   std::vector<double> start_thrust_N_;
   std::unique_ptr<lbm::ActuatorDiskFlow> flow_;
   double les_core_m_ = 0.0;
-  std::vector<lbm::LineElement> elements_;
+  std::vector<lbm::LineElement> elements_;               // of the last lattice step
+  std::vector<Eigen::Vector3d> last_forces_;             // ... and its forces on the blades
+  std::vector<comprehensive::RotorState> start_states_;  // each march's start (the restart's)
+  std::string hash_;                                     // of the case text
+  // Where the march stands (the restart's counters).
+  std::int64_t steps_ = 0, revolution_start_ = 0, next_row_ = 0, steps_this_run_ = 0;
+  int revolution_ = 0;
+  bool fresh_ = true, resumed_ = false, finished_ = false;
   std::vector<Eigen::Vector3d> air_;
   std::vector<std::string> history_rows_;
   TightRunResult result_;

@@ -77,6 +77,13 @@ struct TightRevolution {
 
 struct TightRunOptions {
   std::filesystem::path output_dir;  // required
+  // Continue from output_dir/tight/restart (written after every revolution): the lattice, every
+  // march's state, the lifting-line correction, the filter and trim state and the history, so
+  // that the resumed run continues exactly as the uninterrupted one would.
+  bool resume = false;
+  // The case file's text, hashed so that a resume checks it is the same case; read from
+  // Case::file when empty.
+  std::string case_text;
 };
 
 struct TightRunObserver {
@@ -106,12 +113,15 @@ struct TightRunResult {
   nlohmann::json trim = nlohmann::json::object();
   nlohmann::json start_trim = nlohmann::json::object();
   std::vector<std::filesystem::path> files;  // written into output_dir/tight
+  bool resumed = false;
+  int resumed_at_revolution = 0;
 };
 
-// Runs the tight coupling of the case (Case::coupling.mode == tight, /cfd/solver "lbm" with
-// actuator lines; a trim block as check_trim in tight_coupling.cpp admits). Throws CaseError for a
-// case it cannot run and lets the solvers' errors through; the outputs of every completed
-// revolution stay on disk.
+// Runs (or with options.resume continues) the tight coupling of the case (Case::coupling.mode ==
+// tight, /cfd/solver "lbm" with actuator lines; a trim block as check_trim in tight_coupling.cpp
+// admits). Throws CaseError for a case it cannot run, RestartError for an unusable restart, and
+// lets the solvers' errors through; the outputs and the restart of every completed revolution
+// stay on disk.
 TightRunResult run_tight(const Case& c, const TightRunOptions& options,
                          const TightRunObserver& observer = {});
 

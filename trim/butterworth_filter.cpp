@@ -67,4 +67,20 @@ Eigen::VectorXd ResidualFilter::filter(const Eigen::VectorXd& sample) {
   return out;
 }
 
+std::vector<std::array<double, 2>> ResidualFilter::state() const {
+  std::vector<std::array<double, 2>> out;
+  for (const ButterworthLowPass& f : filters_)
+    out.push_back(f.state());
+  return out;
+}
+
+void ResidualFilter::set_state(bool primed, const std::vector<std::array<double, 2>>& states) {
+  if (states.size() != filters_.size())
+    throw std::invalid_argument("ResidualFilter: state of " + std::to_string(states.size()) +
+                                " channels for " + std::to_string(filters_.size()) + " channels");
+  for (std::size_t i = 0; i < states.size(); ++i)
+    filters_[i].set_state(states[i]);
+  primed_ = primed;
+}
+
 }  // namespace rotorcouple::trim

@@ -19,6 +19,7 @@
 // gain at DC, a zero at Nyquist, 90 deg phase lag at f_c.
 
 #include <Eigen/Dense>
+#include <array>
 #include <complex>
 #include <vector>
 
@@ -43,6 +44,13 @@ class ButterworthLowPass {
   // Response of the discrete filter at frequency f (Hz), from its coefficients.
   std::complex<double> frequency_response(double frequency_hz) const noexcept;
 
+  // The two delay states (s1, s2), for a restart that continues the filter exactly.
+  std::array<double, 2> state() const noexcept { return {s1_, s2_}; }
+  void set_state(const std::array<double, 2>& state) noexcept {
+    s1_ = state[0];
+    s2_ = state[1];
+  }
+
   double cutoff_hz() const noexcept { return cutoff_hz_; }
   double sample_rate_hz() const noexcept { return sample_rate_hz_; }
   Eigen::Vector3d numerator() const noexcept { return {b0_, b1_, b2_}; }    // b0, b1, b2
@@ -65,6 +73,12 @@ class ResidualFilter {
   // Throws std::invalid_argument if the size differs from the number of channels.
   Eigen::VectorXd filter(const Eigen::VectorXd& sample);
   void reset() noexcept { primed_ = false; }
+  // Whether a sample has been seen since construction or reset(), and every channel's delay
+  // states: with set_state a restarted loop continues the filters exactly.
+  bool primed() const noexcept { return primed_; }
+  std::vector<std::array<double, 2>> state() const;
+  // Throws std::invalid_argument if the size differs from the number of channels.
+  void set_state(bool primed, const std::vector<std::array<double, 2>>& states);
   Eigen::Index channels() const noexcept { return static_cast<Eigen::Index>(filters_.size()); }
   const ButterworthLowPass& design() const { return filters_.front(); }
 

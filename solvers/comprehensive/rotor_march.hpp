@@ -94,6 +94,10 @@ class RotorMarch {
 
   // The current coordinates and rates (d/dpsi), as a RotorState without inflow states.
   RotorState state() const;
+  // Continues from a state() taken at time_s (a restart): the same coordinates, rates and time,
+  // so the march goes on exactly as the one it was taken from. ComprehensiveInputError for a
+  // state of the wrong size.
+  void restore(const RotorState& state, double time_s);
 
  private:
   struct Impl;

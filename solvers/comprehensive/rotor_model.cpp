@@ -254,6 +254,7 @@ class MarchEngine {
   virtual void begin_march() = 0;
   virtual void set_given_air(const Eigen::Vector3d* air, std::span<const double> azimuths) = 0;
   virtual std::span<const double> march_state() const = 0;
+  virtual void set_march_state(std::span<const double> y) = 0;
   virtual void set_controls(const Controls& controls) = 0;
   virtual void march_motion(int b, double psi_b, MarchBlade& out) = 0;
   virtual void march_blade(int b, double psi_b, MarchBlade& out) = 0;
@@ -447,6 +448,9 @@ class PeriodicSolver final : public detail::MarchEngine {
     rotated_air_.resize(n_elements_);
   }
   std::span<const double> march_state() const override { return y_; }
+  void set_march_state(std::span<const double> y) override {
+    std::copy(y.begin(), y.end(), y_.begin());
+  }
   void set_controls(const Controls& controls) override { controls_ = controls; }
 
   // Motion and pitch of blade b at its azimuth psi_b (no loads) into out.
@@ -1406,6 +1410,25 @@ RotorState RotorMarch::state() const {
   s.coordinates.assign(y.begin(), y.begin() + static_cast<std::ptrdiff_t>(n));
   s.coordinate_rates.assign(y.begin() + static_cast<std::ptrdiff_t>(n), y.end());
   return s;
+}
+
+void RotorMarch::restore(const RotorState& state, double time_s) {
+  Impl& m = *impl_;
+  const std::size_t n = m.solver->march_state().size() / 2;
+  if (state.coordinates.size() != n || state.coordinate_rates.size() != n)
+    throw ComprehensiveInputError("", "state",
+                                  std::to_string(state.coordinates.size()) + " coordinates",
+                                  std::to_string(n) +
+                                      " coordinates and rates (a state() of this "
+                                      "model's march)");
+  if (!std::isfinite(time_s))
+    throw ComprehensiveInputError("", "time_s", significant_text(time_s, 6), "a finite time");
+  std::vector<double> y(state.coordinates);
+  y.insert(y.end(), state.coordinate_rates.begin(), state.coordinate_rates.end());
+  m.solver->set_march_state(y);
+  m.time_s = time_s;
+  m.evaluated = false;
+  m.update_motion();
 }
 
 }  // namespace rotorcouple::comprehensive

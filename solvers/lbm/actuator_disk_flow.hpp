@@ -303,6 +303,10 @@ class ActuatorDiskFlow {
   // count that differs from the last sample's element count.
   std::vector<Eigen::Vector3d> sample_line_elements(std::span<const LineElement> elements);
   void step_line_elements(std::span<const Eigen::Vector3d> force_on_blade_N);
+  // The forces of step_line_elements set in the lattice without stepping: a restarted run sets
+  // the forces of the step before its restart point again (the lattice file does not hold them,
+  // and the sampled velocity includes half of the force of the last step, Guo et al. 2002).
+  void set_line_element_forces(std::span<const Eigen::Vector3d> force_on_blade_N);
   double time_step_s() const { return units_.dt_s(); }
   std::int64_t time_step() const;  // lattice steps since the field started (level 0)
   // DivergenceError (with the usual hint) if the field is not finite.

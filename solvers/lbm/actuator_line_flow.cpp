@@ -479,6 +479,11 @@ std::vector<Eigen::Vector3d> ActuatorDiskFlow::sample_line_elements(
 }
 
 void ActuatorDiskFlow::step_line_elements(std::span<const Eigen::Vector3d> force_on_blade_N) {
+  set_line_element_forces(force_on_blade_N);
+  lattice_->step(1);
+}
+
+void ActuatorDiskFlow::set_line_element_forces(std::span<const Eigen::Vector3d> force_on_blade_N) {
   if (force_on_blade_N.size() != line_points_.size() ||
       line_stencil_.points() != line_points_.size())
     throw LbmInputError("", "step_line_elements",
@@ -490,7 +495,6 @@ void ActuatorDiskFlow::step_line_elements(std::span<const Eigen::Vector3d> force
       line_points_[n].force[static_cast<std::size_t>(a)] =
           -units_.cell_force_to_lattice(force_on_blade_N[n](a));
   lattice_->set_forces(0, project_forces(line_points_, line_stencil_));
-  lattice_->step(1);
 }
 
 std::int64_t ActuatorDiskFlow::time_step() const {

@@ -157,7 +157,8 @@ TEST(CliRun, OutputMovesTheFileAdaptersExchangeFolder) {
 }  // namespace
 
 // /coupling/mode "tight": the march's JSON contract, exit 1 at the revolution limit with the
-// outputs of every revolution in DIR/tight, --resume refused as bad input. The tight example on a
+// outputs of every revolution in DIR/tight, a resume of the finished run, and no restart as bad
+// input. The tight example on a
 // tiny lattice (6 cells per radius, a 3 x 3 x 4 R box) for two revolutions: not periodic by
 // construction.
 TEST(CliRun, TightCouplingMarchesRevolutionsAndWritesItsOutputs) {
@@ -193,8 +194,17 @@ TEST(CliRun, TightCouplingMarchesRevolutionsAndWritesItsOutputs) {
   const auto rows = std::count(history.begin(), history.end(), '\n');
   EXPECT_EQ(rows, 1 + (out.at("steps").get<long>() + 9) / 10);
 
-  const CliRun resume = run_cli({"run", case_path.string(), "--resume"});
-  EXPECT_EQ(resume.status, rotorcouple::cli::exit_bad_input) << resume.err;
-  EXPECT_NE(resume.err.find("/coupling/mode"), std::string::npos) << resume.err;
+  // The run is finished (its revolution limit): a resume reports it without marching.
+  const CliRun resume = run_cli({"run", case_path.string(), "--resume", "--json"});
+  ASSERT_EQ(resume.status, rotorcouple::cli::exit_not_converged) << resume.err;
+  const auto again = nlohmann::json::parse(resume.out);
+  EXPECT_TRUE(again.at("resumed").get<bool>());
+  EXPECT_EQ(again.at("revolutions").get<int>(), 2);
+  EXPECT_EQ(again.at("rotors").at(0).at("CT"), out.at("rotors").at(0).at("CT"));
+  // Nothing to resume from elsewhere: bad input naming the restart.
+  const CliRun nothing =
+      run_cli({"run", case_path.string(), "--resume", "--output", (dir / "empty").string()});
+  EXPECT_EQ(nothing.status, rotorcouple::cli::exit_bad_input) << nothing.err;
+  EXPECT_NE(nothing.err.find("restart"), std::string::npos) << nothing.err;
   fs::remove_all(dir);
 }

@@ -111,6 +111,42 @@ TEST(RotorMarch, ClockwiseRotorMarchesAsItsMirrorImage) {
   EXPECT_DOUBLE_EQ(a.blades()[1].angles.flap_rad, b.blades()[1].angles.flap_rad);
 }
 
+// A march restored from another's state() at the same time continues it exactly.
+TEST(RotorMarch, ARestoredMarchContinuesExactly) {
+  UniformRotor rotor;
+  rotor.blades = 2;
+  const double lambda = 0.04;
+  ComprehensiveSettings settings = prescribed_inflow(lambda);
+  const RotorModel model(rotor.input(), settings);
+  Controls c;
+  c.collective_rad = 0.1;
+  c.cyclic_cos_rad = 0.02;
+  FlightCondition f = hover();
+  const double tip_speed = rotor.omega_rad_s * rotor.radius_m;
+  f.free_stream_speed_m_s = 0.2 * tip_speed;
+  const RotorSolution s = model.solve(c, f);
+  RotorMarch a(model, c, f, s.periodic_state, 0.3);
+  const double dt = 0.01 / rotor.omega_rad_s;
+  for (int k = 0; k < 30; ++k) {
+    a.evaluate(air_of(a, f.free_stream_speed_m_s, lambda, tip_speed));
+    a.advance(dt);
+  }
+  RotorMarch b(model, c, f, s.periodic_state, 0.3);
+  b.restore(a.state(), a.time_s());
+  EXPECT_EQ(b.azimuth_rad(), a.azimuth_rad());
+  for (int k = 0; k < 30; ++k) {
+    a.evaluate(air_of(a, f.free_stream_speed_m_s, lambda, tip_speed));
+    b.evaluate(air_of(b, f.free_stream_speed_m_s, lambda, tip_speed));
+    ASSERT_EQ(a.thrust_N(), b.thrust_N()) << k;
+    a.advance(dt);
+    b.advance(dt);
+  }
+  EXPECT_EQ(a.blades()[1].angles.flap_rad, b.blades()[1].angles.flap_rad);
+  RotorState wrong = a.state();
+  wrong.coordinate_rates.pop_back();
+  EXPECT_THROW(b.restore(wrong, 0.0), ComprehensiveInputError);
+}
+
 TEST(RotorMarch, RejectsWrongAirAndAdvanceWithoutLoads) {
   UniformRotor rotor;
   ComprehensiveSettings settings = prescribed_inflow(0.05);

@@ -118,6 +118,21 @@ TEST(ResidualFilter, FiltersEachChannelAndPrimesOnTheFirstSample) {
   EXPECT_THROW((void)filter.filter(Eigen::Vector3d::Zero()), std::invalid_argument);
 }
 
+// A filter restored from another's state continues it exactly (a restarted tight coupling).
+TEST(ResidualFilter, ARestoredStateContinuesTheFilterExactly) {
+  ResidualFilter a(2, 0.05, 1.0), b(2, 0.05, 1.0);
+  for (int k = 0; k < 37; ++k)
+    (void)a.filter(Eigen::Vector2d(std::sin(0.3 * k), std::cos(0.7 * k)));
+  b.set_state(a.primed(), a.state());
+  for (int k = 37; k < 60; ++k) {
+    const Eigen::Vector2d x(std::sin(0.3 * k), std::cos(0.7 * k));
+    const Eigen::VectorXd ya = a.filter(x), yb = b.filter(x);
+    EXPECT_EQ(ya(0), yb(0));
+    EXPECT_EQ(ya(1), yb(1));
+  }
+  EXPECT_THROW(b.set_state(true, {{0.0, 0.0}}), std::invalid_argument);
+}
+
 TEST(FilteredTrimProblem, NewtonTrimsANoisyModelThroughTheFilter) {
   // The analytic rotor with a fluctuation on every achieved quantity that changes from sample to
   // sample (an unsteady CFD's blade-passage content, here at f_s/4), of 1e-4 in scaled units.
