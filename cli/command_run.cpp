@@ -12,7 +12,7 @@
 // the lattice's actuator lines (coupler/tight_coupling.hpp), trimmed while time-marching if the
 // case has a trim block (and not --fixed-controls); one log line per revolution; DIR/tight holds
 // time_history.csv, revolutions.csv, sectional_loads.csv, summary.json and restart/ (written
-// after every revolution; --resume continues from it exactly).
+// every /coupling/tight/restart_interval_revolutions; --resume continues from it exactly).
 #include <unistd.h>
 
 #include <chrono>

@@ -1329,6 +1329,9 @@ CouplingSettings read_coupling(std::optional<JsonObjectReader> in) {
     ts.history_interval_steps = static_cast<int>(
         t->optional_integer("history_interval_steps", 1, IntegerRange::closed(1, 100000),
                             "lattice steps between rows of the time history"));
+    ts.restart_interval_revolutions = static_cast<int>(
+        t->optional_integer("restart_interval_revolutions", 5, IntegerRange::closed(1, 10000),
+                            "revolutions between restart files (and after the last)"));
     ts.trim_interval_revolutions = static_cast<int>(
         t->optional_integer("trim_interval_revolutions", 3, IntegerRange::closed(1, 1000),
                             "revolutions between control updates of the trim while time-marching"));

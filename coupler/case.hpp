@@ -415,6 +415,10 @@ struct TightCouplingSettings {
   int average_revolutions = 4;
   double periodic_tolerance = 2e-3;
   int history_interval_steps = 1;  // a row of the time history every this many lattice steps
+  // The restart is written after every this many revolutions and after the last: the lattice
+  // file is 152 bytes per cell (125 MB at 16 cells per radius in the C-T box, 15 % of a
+  // revolution's time to write here), so not after every one.
+  int restart_interval_revolutions = 5;
   // Trim while time-marching (the case's /trim block; ../shared/papers/001_56bf191942366a1d.txt):
   // the target quantities through a second-order Butterworth low-pass filter of this cutoff, the
   // controls updated by a Newton step with the comprehensive trim's Jacobian every

@@ -977,7 +977,8 @@ class TightRun {
         result_.converged = change <= settings_.periodic_tolerance && trimmed;
         finished_ = result_.converged || steps >= max_steps;
         write_outputs(false);
-        save_restart();  // before the observer: a failure there leaves this revolution resumable
+        // Before the observer: a failure there leaves this revolution resumable.
+        if (finished_ || revolution % settings_.restart_interval_revolutions == 0) save_restart();
         if (observer_.revolution_done)
           observer_.revolution_done(result_.history.back(), settings_.max_revolutions);
       }

@@ -77,7 +77,8 @@ struct TightRevolution {
 
 struct TightRunOptions {
   std::filesystem::path output_dir;  // required
-  // Continue from output_dir/tight/restart (written after every revolution): the lattice, every
+  // Continue from output_dir/tight/restart (written every restart_interval_revolutions
+  // revolutions and after the last): the lattice, every
   // march's state, the lifting-line correction, the filter and trim state and the history, so
   // that the resumed run continues exactly as the uninterrupted one would.
   bool resume = false;

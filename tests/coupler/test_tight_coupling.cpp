@@ -27,8 +27,9 @@ coupler::Case tiny_tight_case() {
   c.comprehensive.radial_elements = 12;
   c.coupling.tight.max_revolutions = 5;
   c.coupling.tight.average_revolutions = 1;
-  c.coupling.tight.periodic_tolerance = 1e-12;  // the limit ends the run
+  c.coupling.tight.periodic_tolerance = 1e-12;     // the limit ends the run
   c.coupling.tight.trim_interval_revolutions = 1;  // a control update every revolution
+  c.coupling.tight.restart_interval_revolutions = 2;
   return c;
 }
 
