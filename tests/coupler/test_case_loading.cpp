@@ -738,6 +738,13 @@ TEST(CaseLoading, TightCouplingKeys) {
   const CaseError block = case_error(
       modified(actuator_line_case, "/coupling/tight", json::object()), actuator_line_case);
   EXPECT_EQ(block.location(), "/coupling/tight") << block.what();
+  const Case uh60a_tight = load_case(source_dir / "examples/actuator-line/uh60a-mu0.3-tight.json");
+  ASSERT_TRUE(uh60a_tight.trim.has_value());
+  EXPECT_EQ(uh60a_tight.trim->targets.size(), 3u);
+  const Case tandem_tight =
+      load_case(source_dir / "examples/actuator-line/tandem-mu0.2-tight.json");
+  ASSERT_TRUE(tandem_tight.trim.has_value());
+  EXPECT_EQ(tandem_tight.trim->targets.size(), 6u);  // the 6 x 6 trim of two rotors
   const CaseError interval =
       case_error(modified(tight_case, "/coupling/tight/exchange_interval_steps", 0), tight_case);
   EXPECT_EQ(interval.location(), "/coupling/tight/exchange_interval_steps") << interval.what();
