@@ -1365,6 +1365,10 @@ OutputSettings read_output(std::optional<JsonObjectReader> in, const std::string
 // -----------------------------------------------------------------------
 
 void check_consistency(const Case& c, JsonObjectReader& root) {
+  if (c.coupling.mode == CouplingMode::tight && c.trim && !c.trim->targets.empty()) {
+    if (const std::optional<CaseProblem> p = tight_trim_problem(*c.trim))
+      throw CaseError(c.file.string(), p->location, p->value, p->expected);
+  }
   const bool external = c.comprehensive.inflow == InflowModel::external;
   const bool inflow_coupling = c.coupling.mode == CouplingMode::inflow;
   if (external && !inflow_coupling)
@@ -1393,6 +1397,33 @@ void check_consistency(const Case& c, JsonObjectReader& root) {
 
 Eigen::Vector3d FlightCondition::wind_m_s() const {
   return speed_m_s * Eigen::Vector3d(std::cos(disk_angle_rad), 0.0, -std::sin(disk_angle_rad));
+}
+
+std::optional<CaseProblem> tight_trim_problem(const TrimSettings& t) {
+  if (t.vehicle || !t.mixing.empty() || t.objective != TrimObjective::residual)
+    return CaseProblem{"/trim", "a vehicle, mixing or minimum-power trim",
+                       "rotor targets on rotor controls for a trim while time-marching"};
+  if (t.solver != TrimSolver::newton && t.solver != TrimSolver::broyden)
+    return CaseProblem{"/trim/solver", std::string(to_string(t.solver)),
+                       "\"newton\" or \"broyden\" (the march's control updates use its Jacobian)"};
+  for (std::size_t i = 0; i < t.targets.size(); ++i) {
+    const TrimQuantity q = t.targets[i].quantity;
+    if (q != TrimQuantity::thrust_coefficient && q != TrimQuantity::thrust &&
+        q != TrimQuantity::flap_cos && q != TrimQuantity::flap_sin)
+      return CaseProblem{"/trim/targets/" + std::to_string(i) + "/quantity",
+                         std::string(to_string(q)),
+                         "CT, thrust_N, flap_cos_deg or flap_sin_deg while time-marching"};
+  }
+  for (std::size_t i = 0; i < t.unknowns.size(); ++i)
+    if (!is_rotor_control(t.unknowns[i].control))
+      return CaseProblem{"/trim/unknowns/" + std::to_string(i) + "/control",
+                         std::string(to_string(t.unknowns[i].control)),
+                         "collective, cyclic_cos or cyclic_sin while time-marching"};
+  if (t.targets.size() != t.unknowns.size())
+    return CaseProblem{"/trim/targets", std::to_string(t.targets.size()) + " targets",
+                       "as many targets as unknowns (" + std::to_string(t.unknowns.size()) +
+                           ") while time-marching"};
+  return std::nullopt;
 }
 
 bool is_rotor_quantity(TrimQuantity q) {

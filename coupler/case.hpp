@@ -243,6 +243,16 @@ struct TrimSettings {
   double max_step_rad = 0.0;       // largest change of any unknown in one iteration
 };
 
+// What a trim while time-marching (/coupling/mode "tight", coupler/tight_coupling.hpp) cannot
+// do with this trim block, as the location, value and expectation of a CaseError: it needs rotor
+// targets CT, thrust_N, flap_cos_deg or flap_sin_deg on rotor controls, as many as unknowns,
+// solver newton or broyden (its Jacobian drives the updates), no vehicle, mixing or minimum
+// power. Empty: it can.
+struct CaseProblem {
+  std::string location, value, expected;
+};
+std::optional<CaseProblem> tight_trim_problem(const TrimSettings& trim);
+
 // Default tolerance of a target quantity (SI), used when a target does not give one.
 double default_trim_tolerance(TrimQuantity q);
 

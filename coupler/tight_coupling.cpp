@@ -288,38 +288,13 @@ class TightRun {
     if (c_.coupling.mode != CouplingMode::tight)
       throw CaseError(c_.file.string(), "/coupling/mode", std::string(to_string(c_.coupling.mode)),
                       "\"tight\" for a tight coupling run");
-    if (c_.trim && !c_.trim->targets.empty()) check_trim(*c_.trim);
+    // The loader refuses these already; a Case built or changed in code is checked again.
+    if (c_.trim && !c_.trim->targets.empty()) {
+      if (const std::optional<CaseProblem> p = tight_trim_problem(*c_.trim))
+        throw CaseError(c_.file.string(), p->location, p->value, p->expected);
+    }
     if (options_.output_dir.empty())
       throw CaseError(c_.file.string(), "/output/dir", "\"\"", "an output directory for the run");
-  }
-
-  // What the trim while time-marching supports: rotor targets on rotor controls, square, with a
-  // Jacobian from the comprehensive trim (Newton or Broyden).
-  void check_trim(const TrimSettings& t) const {
-    const std::string file = c_.file.string();
-    if (t.vehicle || !t.mixing.empty() || t.objective != TrimObjective::residual)
-      throw CaseError(file, "/trim", "a vehicle, mixing or minimum-power trim",
-                      "rotor targets on rotor controls for a trim while time-marching");
-    if (t.solver != TrimSolver::newton && t.solver != TrimSolver::broyden)
-      throw CaseError(file, "/trim/solver", "not newton or broyden",
-                      "\"newton\" or \"broyden\" (the march's control updates use its Jacobian)");
-    for (std::size_t i = 0; i < t.targets.size(); ++i) {
-      const TrimQuantity q = t.targets[i].quantity;
-      if (q != TrimQuantity::thrust_coefficient && q != TrimQuantity::thrust &&
-          q != TrimQuantity::flap_cos && q != TrimQuantity::flap_sin)
-        throw CaseError(file, "/trim/targets/" + std::to_string(i) + "/quantity",
-                        "a hub-moment or vehicle target",
-                        "CT, thrust_N, flap_cos_deg or flap_sin_deg while time-marching");
-    }
-    for (std::size_t i = 0; i < t.unknowns.size(); ++i)
-      if (!is_rotor_control(t.unknowns[i].control))
-        throw CaseError(file, "/trim/unknowns/" + std::to_string(i) + "/control",
-                        "not a rotor control",
-                        "collective, cyclic_cos or cyclic_sin while time-marching");
-    if (t.targets.size() != t.unknowns.size())
-      throw CaseError(file, "/trim/targets", std::to_string(t.targets.size()) + " targets",
-                      "as many targets as unknowns (" + std::to_string(t.unknowns.size()) +
-                          ") while time-marching");
   }
 
   // Each rotor's starting point: its periodic response with the comprehensive inflow model, at

@@ -738,6 +738,10 @@ TEST(CaseLoading, TightCouplingKeys) {
   const CaseError block = case_error(
       modified(actuator_line_case, "/coupling/tight", json::object()), actuator_line_case);
   EXPECT_EQ(block.location(), "/coupling/tight") << block.what();
+  // A trim the march cannot do is refused by the loader.
+  const CaseError solver = case_error(modified(tight_case, "/trim/solver", "ipopt"), tight_case);
+  expect_error(solver, "/trim/solver", "ipopt",
+               "\"newton\" or \"broyden\" (the march's control updates use its Jacobian)");
   const Case uh60a_tight = load_case(source_dir / "examples/actuator-line/uh60a-mu0.3-tight.json");
   ASSERT_TRUE(uh60a_tight.trim.has_value());
   EXPECT_EQ(uh60a_tight.trim->targets.size(), 3u);
