@@ -870,10 +870,14 @@ class TightRun {
     for (const MarchedRotor& r : rotors_) {
       double psi = r.march->azimuth_rad();
       psi -= two_pi * std::floor(psi / two_pi);
+      const Eigen::Vector3d& F = r.march->hub_force_N();
+      const Eigen::Vector3d& M = r.march->hub_moment_Nm();
       row += "," + number(tight_deg_per_rad * psi) + "," + number(r.march->thrust_N()) + "," +
-             number(r.march->torque_Nm()) + "," + number(r.march->thrust_N() / r.force_unit_N);
+             number(r.march->torque_Nm()) + "," + number(r.march->thrust_N() / r.force_unit_N) +
+             "," + number(F.x()) + "," + number(F.y()) + "," + number(M.x()) + "," + number(M.y());
       for (const comprehensive::MarchBlade& b : r.march->blades())
-        row += "," + number(tight_deg_per_rad * b.angles.flap_rad);
+        row += "," + number(tight_deg_per_rad * b.angles.flap_rad) + "," +
+               number(tight_deg_per_rad * b.angles.lag_rad);
     }
     history_rows_.push_back(std::move(row));
   }
@@ -1033,9 +1037,12 @@ class TightRun {
     std::string header = "step,time_s";
     for (const MarchedRotor& r : rotors_) {
       header += "," + r.name + ".azimuth_deg," + r.name + ".thrust_N," + r.name + ".torque_Nm," +
-                r.name + ".CT";
-      for (int b = 1; b <= r.blades(); ++b)
-        header += "," + r.name + ".blade_" + std::to_string(b) + ".flap_deg";
+                r.name + ".CT," + r.name + ".H_N," + r.name + ".Y_N," + r.name +
+                ".roll_moment_Nm," + r.name + ".pitch_moment_Nm";
+      for (int b = 1; b <= r.blades(); ++b) {
+        const std::string blade = r.name + ".blade_" + std::to_string(b);
+        header += "," + blade + ".flap_deg," + blade + ".lag_deg";
+      }
     }
     std::string text = header + "\n";
     for (const std::string& row : history_rows_)

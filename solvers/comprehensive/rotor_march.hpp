@@ -86,6 +86,11 @@ class RotorMarch {
   // air resists the rotation, i.e. the power the shaft must deliver / Omega).
   double thrust_N() const;
   double torque_Nm() const;
+  // Of the last evaluate(): the air's force on the rotor and its moment about the hub centre, in
+  // the hub frame (x aft, y starboard, z up: RotorSolution::hub_force_N's frame, y mirrored
+  // from the rotor frame for a clockwise rotor).
+  const Eigen::Vector3d& hub_force_N() const;
+  const Eigen::Vector3d& hub_moment_Nm() const;
 
   // The blade dynamics from t to t + dt_s with the last evaluate()'s air held. Needs an evaluate()
   // at the current time (std::logic_error otherwise); throws ComprehensiveSolveError if the

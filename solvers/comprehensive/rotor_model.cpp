@@ -1276,6 +1276,7 @@ struct RotorMarch::Impl {
   bool evaluated = false;
   std::vector<MarchBlade> blades;
   double thrust_N = 0.0, torque_Nm = 0.0;
+  Eigen::Vector3d hub_force_N = Eigen::Vector3d::Zero(), hub_moment_Nm = Eigen::Vector3d::Zero();
 
   double azimuth(double t) const { return start_azimuth_rad + model->input.omega_rad_s * t; }
   double blade_azimuth(int b, double t) const {
@@ -1354,6 +1355,12 @@ double RotorMarch::thrust_N() const {
 double RotorMarch::torque_Nm() const {
   return impl_->torque_Nm;
 }
+const Eigen::Vector3d& RotorMarch::hub_force_N() const {
+  return impl_->hub_force_N;
+}
+const Eigen::Vector3d& RotorMarch::hub_moment_Nm() const {
+  return impl_->hub_moment_Nm;
+}
 
 void RotorMarch::evaluate(std::span<const Eigen::Vector3d> air_m_s) {
   Impl& m = *impl_;
@@ -1370,18 +1377,32 @@ void RotorMarch::evaluate(std::span<const Eigen::Vector3d> air_m_s) {
   for (int b = 0; b < blade_count(); ++b)
     azimuths.push_back(m.blade_azimuth(b, m.time_s));
   m.solver->set_given_air(m.air.data(), azimuths);
-  m.thrust_N = m.torque_Nm = 0.0;
+  Eigen::Vector3d force = Eigen::Vector3d::Zero(), moment = Eigen::Vector3d::Zero();
   for (int b = 0; b < blade_count(); ++b) {
     MarchBlade& blade = m.blades[static_cast<std::size_t>(b)];
-    m.solver->march_blade(b, m.blade_azimuth(b, m.time_s), blade);
-    blade.azimuth_rad = m.blade_azimuth(b, m.time_s);
+    const double psi = m.blade_azimuth(b, m.time_s);
+    m.solver->march_blade(b, psi, blade);
+    blade.azimuth_rad = psi;
+    Eigen::Vector3d f = Eigen::Vector3d::Zero(), q = Eigen::Vector3d::Zero();
     for (const MarchElement& e : blade.elements) {
-      // Thrust along k; the air's moment about the shaft resists the rotation (-k): torque.
-      m.thrust_N += e.width_m * e.load.force_N_per_m.z();
-      m.torque_Nm -= e.width_m * (e.motion.position_m.cross(e.load.force_N_per_m).z() +
-                                  e.load.moment_Nm_per_m.z());
+      f += e.width_m * e.load.force_N_per_m;
+      q += e.width_m * (e.motion.position_m.cross(e.load.force_N_per_m) + e.load.moment_Nm_per_m);
     }
+    // Rotating azimuth frame -> rotor frame (x aft, y towards psi = 90 deg, z up).
+    const double c = std::cos(psi), s = std::sin(psi);
+    force += Eigen::Vector3d(c * f.x() - s * f.y(), s * f.x() + c * f.y(), f.z());
+    moment += Eigen::Vector3d(c * q.x() - s * q.y(), s * q.x() + c * q.y(), q.z());
   }
+  // Thrust along k; the air's moment about the shaft resists the rotation (-k): torque.
+  m.thrust_N = force.z();
+  m.torque_Nm = -moment.z();
+  if (m.model->rotation_sign < 0.0) {  // the hub frame mirrors y of the rotor frame
+    force.y() = -force.y();
+    moment.x() = -moment.x();
+    moment.z() = -moment.z();
+  }
+  m.hub_force_N = force;
+  m.hub_moment_Nm = moment;
   m.evaluated = true;
 }
 

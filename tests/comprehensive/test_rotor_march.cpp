@@ -59,6 +59,7 @@ TEST(RotorMarch, RetracesThePeriodicResponseInForwardFlight) {
   const int N = settings.azimuth_steps;
   const double dt = 2.0 * pi / N / rotor.omega_rad_s;
   double thrust_sum = 0.0, torque_sum = 0.0, largest_flap_error = 0.0;
+  Eigen::Vector3d force_sum = Eigen::Vector3d::Zero(), moment_sum = Eigen::Vector3d::Zero();
   for (int k = 0; k < N; ++k) {
     largest_flap_error =
         std::max(largest_flap_error, std::fabs(march.blades()[0].angles.flap_rad -
@@ -66,6 +67,8 @@ TEST(RotorMarch, RetracesThePeriodicResponseInForwardFlight) {
     march.evaluate(air_of(march, V, lambda, tip_speed));
     thrust_sum += march.thrust_N();
     torque_sum += march.torque_Nm();
+    force_sum += march.hub_force_N();
+    moment_sum += march.hub_moment_Nm();
     march.advance(dt);
   }
   // Flap angles of order 0.05 rad: the periodic residual (1e-11) carried through a revolution.
@@ -73,6 +76,12 @@ TEST(RotorMarch, RetracesThePeriodicResponseInForwardFlight) {
   EXPECT_NEAR(thrust_sum / N / s.thrust_N, 1.0, 1e-9);
   // The torque is a small difference of induced and propulsive parts (cd0 = 0): 1e-8.
   EXPECT_NEAR(torque_sum / N / s.torque_Nm, 1.0, 1e-8);
+  // The in-plane hub loads (H, Y, roll and pitch moments: small differences of large loads)
+  // against the periodic solution's, to 1e-8 of the thrust and of thrust x radius.
+  for (int a = 0; a < 3; ++a) {
+    EXPECT_NEAR(force_sum(a) / N, s.hub_force_N(a), 1e-8 * s.thrust_N) << a;
+    EXPECT_NEAR(moment_sum(a) / N, s.hub_moment_Nm(a), 1e-8 * s.thrust_N * rotor.radius_m) << a;
+  }
   EXPECT_NEAR(march.azimuth_rad(), 2.0 * pi, 1e-12);
   // Back at the periodic state after one revolution.
   const RotorState end = march.state();
@@ -105,6 +114,11 @@ TEST(RotorMarch, ClockwiseRotorMarchesAsItsMirrorImage) {
     a.evaluate(air_of(a, f.free_stream_speed_m_s, lambda, tip_speed));
     b.evaluate(air_of(b, f.free_stream_speed_m_s, lambda, tip_speed));
     ASSERT_DOUBLE_EQ(a.thrust_N(), b.thrust_N());
+    // The hub frame mirrors y: H and the pitch moment alike, Y and the roll moment opposite.
+    EXPECT_DOUBLE_EQ(a.hub_force_N().x(), b.hub_force_N().x());
+    EXPECT_DOUBLE_EQ(a.hub_force_N().y(), -b.hub_force_N().y());
+    EXPECT_DOUBLE_EQ(a.hub_moment_Nm().x(), -b.hub_moment_Nm().x());
+    EXPECT_DOUBLE_EQ(a.hub_moment_Nm().y(), b.hub_moment_Nm().y());
     a.advance(dt);
     b.advance(dt);
   }
