@@ -93,8 +93,10 @@ TEST(TightCoupling, ARestartContinuesTheMarchExactly) {
   // The time history step by step: identical to rounding. Not to the last printed digit in every
   // column: the hub side force and moments are small differences of large loads (1e-6 of the
   // thrust in hover), where a difference in the last bits of some state (measured: the 9th digit
-  // of Y, 1e-15 of the thrust; its source not found) shows; 1e-10 of each column's largest
-  // magnitude is far below any physical change and far above that rounding.
+  // of Y, 1e-15 of the thrust; its source not found) shows. The file prints 9 significant
+  // digits, so such a difference can flip the last printed digit of any value: half a unit of
+  // the 9th digit each, 1e-8 of the value for the two, at most 1e-8 of the column's largest
+  // magnitude; 2e-8 of it is far below any physical change.
   const auto a_rows = csv_rows(whole.output_dir / "tight" / "time_history.csv");
   const auto b_rows = csv_rows(part.output_dir / "tight" / "time_history.csv");
   ASSERT_EQ(a_rows.size(), b_rows.size());
@@ -104,7 +106,7 @@ TEST(TightCoupling, ARestartContinuesTheMarchExactly) {
     for (const auto& row : a_rows)
       scale = std::max(scale, std::abs(row[col]));
     for (std::size_t k = 0; k < a_rows.size(); ++k)
-      ASSERT_NEAR(b_rows[k][col], a_rows[k][col], 1e-10 * scale)
+      ASSERT_NEAR(b_rows[k][col], a_rows[k][col], 2e-8 * scale)
           << "row " << k << " column " << col;
   }
 
