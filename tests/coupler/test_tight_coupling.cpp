@@ -106,8 +106,7 @@ TEST(TightCoupling, ARestartContinuesTheMarchExactly) {
     for (const auto& row : a_rows)
       scale = std::max(scale, std::abs(row[col]));
     for (std::size_t k = 0; k < a_rows.size(); ++k)
-      ASSERT_NEAR(b_rows[k][col], a_rows[k][col], 2e-8 * scale)
-          << "row " << k << " column " << col;
+      ASSERT_NEAR(b_rows[k][col], a_rows[k][col], 2e-8 * scale) << "row " << k << " column " << col;
   }
 
   // Another case text: the restart is not this case's.
