@@ -69,6 +69,20 @@ double interpolate(const std::vector<double>& x, const std::vector<double>& y, d
   return std::nan("");
 }
 
+// The loose (delta-airload) coupling of the actuator-line example at 8 cells per radius, trimmed
+// to the measured CT or (fixed_controls) at the measured 8 deg, its outputs in `dir`.
+coupler::CoupledRunResult run_loose(bool fixed_controls, const fs::path& dir) {
+  coupler::Case loose = coupler::load_case(examples / "caradonna-tung-8deg.json");
+  if (fixed_controls) loose.trim.reset();
+  loose.cfd.lbm->cells_per_radius = 8;
+  const std::unique_ptr<adapters::CfdAdapter> cfd = coupler::make_cfd_adapter(loose);
+  coupler::CoupledRunOptions options;
+  options.output_dir = dir;
+  options.write_plots = false;
+  options.run_gnuplot = false;
+  return coupler::run_coupled(loose, *cfd, options);
+}
+
 TEST(TightCoupling, AgreesWithLooseCouplingOnTheCaradonnaTungHover) {
   const fs::path base =
       fs::temp_directory_path() / ("rotorcouple-tight-" + std::to_string(::getpid()));
@@ -82,15 +96,9 @@ TEST(TightCoupling, AgreesWithLooseCouplingOnTheCaradonnaTungHover) {
   ASSERT_TRUE(t.converged) << t.stop_reason;
   const double tight_CT = t.rotors.at(0)["CT"].get<double>();
 
-  coupler::Case loose = coupler::load_case(examples / "caradonna-tung-8deg.json");
-  loose.trim.reset();  // at the measured collective, as the tight example
-  loose.cfd.lbm->cells_per_radius = 8;
-  const std::unique_ptr<adapters::CfdAdapter> cfd = coupler::make_cfd_adapter(loose);
-  coupler::CoupledRunOptions loose_options;
-  loose_options.output_dir = base / "loose";
-  loose_options.write_plots = false;
-  loose_options.run_gnuplot = false;
-  const coupler::CoupledRunResult l = coupler::run_coupled(loose, *cfd, loose_options);
+  const fs::path loose_dir = base / "loose";
+  // At the measured collective, as the tight run.
+  const coupler::CoupledRunResult l = run_loose(true, loose_dir);
   ASSERT_TRUE(l.converged) << l.stop_reason;
   const double loose_CT = l.history.back().rotors.at(0).CT;
   std::printf("tight CT %.6f (%d revolutions), loose CT %.6f (%d cycles)\n", tight_CT,
@@ -100,9 +108,9 @@ TEST(TightCoupling, AgreesWithLooseCouplingOnTheCaradonnaTungHover) {
   // The distribution, station by station.
   const auto sections = read_csv(tight_options.output_dir / "tight" / "sectional_loads.csv");
   const airloads::AirloadMap c_cfd =
-      airloads::read_airload_map_csv(loose_options.output_dir / "maps" / "main_c_cfd.csv").map;
+      airloads::read_airload_map_csv(loose_dir / "maps" / "main_c_cfd.csv").map;
   const double tip_mach =
-      loose.rotors.at(0).tip_speed_m_s() / loose.atmosphere.state.speed_of_sound_m_s;
+      tight.rotors.at(0).tip_speed_m_s() / tight.atmosphere.state.speed_of_sound_m_s;
   for (const double r_R : {0.50, 0.68, 0.80, 0.89, 0.96}) {
     const double tight_cn = interpolate(sections.at("r_R"), sections.at("cn_Omega_r"), r_R);
     const double loose_cn = test::psi_mean_section_cl(c_cfd, tip_mach, r_R);
@@ -145,14 +153,7 @@ TEST(TightCoupling, TrimWhileTimeMarchingMatchesTheLooseTrim) {
   EXPECT_NEAR(filtered_CT, 0.00459, 1e-5);
   const double tight_deg = t.rotors.at(0)["collective_deg"].get<double>();
 
-  coupler::Case loose = coupler::load_case(examples / "caradonna-tung-8deg.json");
-  loose.cfd.lbm->cells_per_radius = 8;
-  const std::unique_ptr<adapters::CfdAdapter> cfd = coupler::make_cfd_adapter(loose);
-  coupler::CoupledRunOptions loose_options;
-  loose_options.output_dir = base / "loose";
-  loose_options.write_plots = false;
-  loose_options.run_gnuplot = false;
-  const coupler::CoupledRunResult l = coupler::run_coupled(loose, *cfd, loose_options);
+  const coupler::CoupledRunResult l = run_loose(false, base / "loose");
   ASSERT_TRUE(l.converged) << l.stop_reason;
   const double loose_deg = l.history.back().rotors.at(0).collective_rad * 180.0 / M_PI;
   std::printf("trimmed collective: tight %.3f deg (%d revolutions), loose %.3f deg (%d cycles)\n",
